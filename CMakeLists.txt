@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.22)
+project(frogger VERSION 0.1.0 LANGUAGES C CXX)
+
+# FRoGGeR grasp refinement: engine library, gRPC server, clients, tests and benchmarks.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(FROGGER_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
+option(FROGGER_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FROGGER_BUILD_TESTS "Build the unit and integration tests" ON)
+option(FROGGER_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
+
+# Warnings apply to our own targets only (third-party headers come in as SYSTEM includes).
+add_library(frogger_warnings INTERFACE)
+target_compile_options(frogger_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+  -Wnon-virtual-dtor -Wcast-align -Wunused -Woverloaded-virtual -Wnull-dereference
+  $<$<BOOL:${FROGGER_WERROR}>:-Werror>)
+
+if(FROGGER_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Eigen's vectorized kernels are the hot path of every solve; tune for the build machine
+# unless a portable binary is wanted (the Docker image turns this off).
+option(FROGGER_NATIVE "Compile with -march=native" OFF)
+if(FROGGER_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(fcl REQUIRED)
+find_package(assimp REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+
+set(FROGGER_ASSETS_DIR "${PROJECT_SOURCE_DIR}/assets")
+# ../shared is optional: tests that use it skip when it is absent.
+set(FROGGER_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared")
+
+add_subdirectory(engine)
+add_subdirectory(client)
+
+if(FROGGER_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

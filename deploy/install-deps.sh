@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Installs every build, test and runtime dependency of frogger from Debian's packages.
+# Non-interactive and idempotent: safe to run on every build.
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config git
+  libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
+  libeigen3-dev libnlopt-cxx-dev libnlopt-dev libfcl-dev libccd-dev libassimp-dev
+  liburdfdom-dev liburdfdom-headers-dev libspdlog-dev libfmt-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libqhull-dev libglpk-dev liborocos-kdl-dev libkdl-parser-dev
+  libcli11-dev nlohmann-json3-dev libssl-dev liburdfdom-tools
+  python3 python3-numpy
+)
+
+sudo_cmd=()
+if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ "${#missing[@]}" -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -q
+"${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"

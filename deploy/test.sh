@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# The README's test command: installs dependencies, then builds and runs the whole test suite
+# twice — an optimized build with -Werror (all tests), and an ASan+UBSan build (unit tests).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+./deploy/install-deps.sh
+jobs=$(nproc)
+
+echo "== optimized build (RelWithDebInfo, -Werror)"
+cmake -S . -B build/test -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFROGGER_WERROR=ON
+cmake --build build/test -j "$jobs"
+ctest --test-dir build/test --output-on-failure -j "$jobs"
+
+if [ "${FROGGER_SKIP_SANITIZERS:-0}" != 1 ]; then
+  echo "== sanitizer build (ASan + UBSan, unit tests)"
+  cmake -S . -B build/asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
+    -DFROGGER_SANITIZE=ON -DFROGGER_WERROR=ON -DFROGGER_BUILD_BENCHMARKS=OFF
+  cmake --build build/asan -j "$jobs"
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+    ctest --test-dir build/asan --output-on-failure -j "$jobs" -L unit
+fi
