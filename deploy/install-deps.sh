@@ -11,6 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libqhull-dev libglpk-dev liborocos-kdl-dev libkdl-parser-dev
   libcli11-dev nlohmann-json3-dev libssl-dev liburdfdom-tools
+  libcpp-httplib-dev
   python3 python3-numpy
 )
 
