@@ -7,7 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   libeigen3-dev libnlopt-cxx-dev libnlopt-dev libfcl-dev libccd-dev libassimp-dev
-  liburdfdom-dev liburdfdom-headers-dev libspdlog-dev libfmt-dev
+  liburdfdom-dev liburdfdom-headers-dev libtinyxml2-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libqhull-dev libglpk-dev liborocos-kdl-dev libkdl-parser-dev
   libcli11-dev nlohmann-json3-dev libssl-dev liburdfdom-tools

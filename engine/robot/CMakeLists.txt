@@ -1,0 +1,17 @@
+# frogger_robot: RobotModel (URDF + hand spec), convex hulls of meshes, kinematics.
+find_package(Qhull REQUIRED)
+find_package(tinyxml2 REQUIRED)
+
+add_library(frogger_robot STATIC
+  base_pose.cpp
+  builtin_robots.cpp
+  convex_hull.cpp
+  hand_spec.cpp
+  kinematics.cpp
+  kinematics_data.cpp
+  robot_model.cpp
+  urdf_validation.cpp)
+target_link_libraries(frogger_robot
+  PUBLIC frogger_common Eigen3::Eigen fcl
+  PRIVATE frogger_warnings urdfdom::urdfdom_model assimp::assimp Qhull::qhull_r tinyxml2::tinyxml2
+          nlohmann_json::nlohmann_json)
