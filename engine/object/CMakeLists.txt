@@ -1,0 +1,21 @@
+# Object geometry: meshes and analytic primitives, their signed distance fields (with gradient
+# and Hessian), mass properties, bounding boxes and the generated builtin test objects.
+add_library(frogger_object STATIC
+  builtin_objects.cpp
+  closest_point_triangle.cpp
+  mass_properties.cpp
+  mesh_cleaning.cpp
+  mesh_distance_field.cpp
+  mesh_loading.cpp
+  object_model.cpp
+  oriented_bounding_box.cpp
+  primitive.cpp
+  primitive_mesh.cpp
+  triangle_bvh.cpp
+  winding_number.cpp
+)
+target_include_directories(frogger_object PUBLIC ${PROJECT_SOURCE_DIR}/engine)
+target_link_libraries(frogger_object
+  PUBLIC frogger_common Eigen3::Eigen
+  PRIVATE frogger_warnings assimp::assimp)
+set_target_properties(frogger_object PROPERTIES POSITION_INDEPENDENT_CODE ON)

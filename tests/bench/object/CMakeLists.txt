@@ -1,0 +1,7 @@
+# Benchmarks of engine/object (Google Benchmark) and the generator of assets/objects/*.obj.
+add_executable(frogger_generate_objects ${PROJECT_SOURCE_DIR}/assets/objects/generate_objects.cpp)
+target_link_libraries(frogger_generate_objects PRIVATE frogger_object frogger_warnings)
+
+add_executable(object_sdf_bench object_sdf_bench.cpp)
+target_link_libraries(object_sdf_bench PRIVATE frogger_object fcl benchmark::benchmark frogger_warnings)
+target_compile_definitions(object_sdf_bench PRIVATE FROGGER_SHARED_DIR="${FROGGER_SHARED_DIR}")

@@ -1,0 +1,15 @@
+# Unit tests of engine/object: analytic SDFs, mesh SDF vs analytic oracles, model building,
+# file formats, bad input and fuzzed files, raw YCB scans (skipped without ../shared).
+frogger_add_test(object_primitive_sdf_test SOURCES primitive_sdf_test.cpp
+  LIBS frogger_object LABELS unit)
+frogger_add_test(object_mesh_sdf_test SOURCES mesh_sdf_test.cpp test_helpers.cpp
+  LIBS frogger_object LABELS unit)
+frogger_add_test(object_model_test SOURCES object_model_test.cpp test_helpers.cpp
+  LIBS frogger_object assimp::assimp LABELS unit)
+frogger_add_test(object_mesh_fuzz_test SOURCES mesh_fuzz_test.cpp test_helpers.cpp
+  LIBS frogger_object LABELS unit)
+frogger_add_test(object_ycb_sign_test SOURCES ycb_sign_test.cpp
+  LIBS frogger_object LABELS unit)
+# Under LeakSanitizer: assimp leaks on its own error paths when fed corrupt files.
+set_tests_properties(object_mesh_fuzz_test object_model_test PROPERTIES
+  ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_assimp.supp")
