@@ -1,0 +1,35 @@
+# The gRPC grasp server.
+#   frogger_server_core: everything but main() — config, registry, worker pool, service, metrics
+#                        (tests start it in-process with their own CandidateSolver);
+#   frogger-server:      the executable.
+find_package(gRPC CONFIG REQUIRED)
+find_package(OpenSSL REQUIRED)
+# Debian's libcpp-httplib-dev ships httplib.h with the definitions compiled into
+# libcpp-httplib.so and no CMake package.
+find_path(FROGGER_HTTPLIB_INCLUDE_DIR httplib.h REQUIRED)
+find_library(FROGGER_HTTPLIB_LIBRARY cpp-httplib REQUIRED)
+
+add_library(frogger_server_core STATIC
+  bearer_auth.cpp
+  candidate_solver.cpp
+  content_hash.cpp
+  grasp_server.cpp
+  grasp_service.cpp
+  metrics_endpoint.cpp
+  model_registry.cpp
+  proto_conversions.cpp
+  refine_settings.cpp
+  server_config.cpp
+  server_metrics.cpp
+  worker_pool.cpp)
+target_include_directories(frogger_server_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(frogger_server_core SYSTEM PRIVATE ${FROGGER_HTTPLIB_INCLUDE_DIR})
+target_link_libraries(frogger_server_core
+  PUBLIC frogger_proto frogger_robot frogger_object frogger_common gRPC::grpc++ spdlog::spdlog
+         Threads::Threads
+  PRIVATE frogger_warnings gRPC::grpc++_reflection OpenSSL::Crypto CLI11::CLI11 ${FROGGER_HTTPLIB_LIBRARY}
+          nlohmann_json::nlohmann_json)
+
+add_executable(frogger-server main.cpp)
+target_link_libraries(frogger-server PRIVATE frogger_server_core frogger_warnings)
+install(TARGETS frogger-server RUNTIME DESTINATION bin)

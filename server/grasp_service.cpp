@@ -1,0 +1,554 @@
+#include "grasp_service.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <mutex>
+#include <semaphore>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include "common/error.hpp"
+#include "outcome_queue.hpp"
+#include "proto_conversions.hpp"
+
+namespace frogger::server {
+
+namespace v1 = frogger::v1;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+// How often a waiting handler looks for client cancellation.
+constexpr std::chrono::milliseconds kPollInterval{5};
+
+/// A status to return from deep inside a handler (NOT_FOUND, RESOURCE_EXHAUSTED, ...).
+struct RpcError : std::exception {
+  explicit RpcError(grpc::Status s) : status(std::move(s)) {}
+  const char* what() const noexcept override { return "rpc error"; }
+  grpc::Status status;
+};
+
+const char* status_code_name(grpc::StatusCode code) {
+  switch (code) {
+    case grpc::StatusCode::OK: return "OK";
+    case grpc::StatusCode::CANCELLED: return "CANCELLED";
+    case grpc::StatusCode::UNKNOWN: return "UNKNOWN";
+    case grpc::StatusCode::INVALID_ARGUMENT: return "INVALID_ARGUMENT";
+    case grpc::StatusCode::DEADLINE_EXCEEDED: return "DEADLINE_EXCEEDED";
+    case grpc::StatusCode::NOT_FOUND: return "NOT_FOUND";
+    case grpc::StatusCode::ALREADY_EXISTS: return "ALREADY_EXISTS";
+    case grpc::StatusCode::PERMISSION_DENIED: return "PERMISSION_DENIED";
+    case grpc::StatusCode::RESOURCE_EXHAUSTED: return "RESOURCE_EXHAUSTED";
+    case grpc::StatusCode::FAILED_PRECONDITION: return "FAILED_PRECONDITION";
+    case grpc::StatusCode::ABORTED: return "ABORTED";
+    case grpc::StatusCode::OUT_OF_RANGE: return "OUT_OF_RANGE";
+    case grpc::StatusCode::UNIMPLEMENTED: return "UNIMPLEMENTED";
+    case grpc::StatusCode::INTERNAL: return "INTERNAL";
+    case grpc::StatusCode::UNAVAILABLE: return "UNAVAILABLE";
+    case grpc::StatusCode::DATA_LOSS: return "DATA_LOSS";
+    case grpc::StatusCode::UNAUTHENTICATED: return "UNAUTHENTICATED";
+    default: return "UNKNOWN";
+  }
+}
+
+const char* kind_name(int kind) {
+  static constexpr const char* kNames[] = {"refine", "evaluate", "generate_trial"};
+  return kNames[kind];
+}
+
+grpc::Status invalid_argument(const std::string& message) {
+  return {grpc::StatusCode::INVALID_ARGUMENT, message};
+}
+
+// The request's deadline on the steady clock (max() when the client set none).
+Clock::time_point steady_deadline(const grpc::ServerContext& context) {
+  const auto remaining = context.deadline() - std::chrono::system_clock::now();
+  if (remaining > std::chrono::hours(24 * 365)) return Clock::time_point::max();
+  return Clock::now() + std::chrono::duration_cast<Clock::duration>(remaining);
+}
+
+grpc::Status resource_exhausted(std::size_t wanted, const WorkerPool& pool) {
+  return {grpc::StatusCode::RESOURCE_EXHAUSTED,
+          "the work queue is full: " + std::to_string(wanted) + " candidate(s) do not fit (" +
+              std::to_string(pool.queued()) + " of " + std::to_string(pool.queue_limit()) +
+              " queued); retry later or send smaller batches"};
+}
+
+}  // namespace
+
+struct GraspService::RequestLog {
+  std::string request_id;
+  std::string robot_id;
+  std::string object_id;
+  std::size_t candidates = 0;
+};
+
+struct GraspService::PreparedRequest {
+  CachedRobot robot;
+  CachedObject object;
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  std::shared_ptr<const RefineSettings> settings;
+};
+
+GraspService::GraspService(ServiceContext context)
+    : ctx_(std::move(context)), auth_(ctx_.auth_token) {
+  if (ctx_.stream_window == 0) ctx_.stream_window = 4 * ctx_.pool->num_threads();
+}
+
+template <typename Body>
+grpc::Status GraspService::handle(const char* method, grpc::ServerContext* context, Body&& body) {
+  const auto start = Clock::now();
+  RequestLog log;
+  const auto& metadata = context->client_metadata();
+  if (auto it = metadata.find("x-request-id"); it != metadata.end() && it->second.size() <= 64) {
+    log.request_id.assign(it->second.data(), it->second.size());
+  } else {
+    log.request_id = std::to_string(next_request_id_.fetch_add(1));
+  }
+  context->AddInitialMetadata("x-request-id", log.request_id);
+
+  grpc::Status status = auth_.check(*context);
+  if (status.ok()) {
+    try {
+      status = body(log);
+    } catch (const RpcError& error) {
+      status = error.status;
+    } catch (const InputError& error) {
+      status = invalid_argument(error.what());
+    } catch (const std::exception& error) {
+      status = grpc::Status(grpc::StatusCode::INTERNAL, std::string("internal error: ") + error.what());
+    }
+  }
+  if (context->IsCancelled() && status.ok()) {
+    status = grpc::Status(grpc::StatusCode::CANCELLED, "cancelled by the client or its deadline");
+  }
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  const char* code = status_code_name(status.error_code());
+  ctx_.metrics->record_request(method, code, seconds);
+  const auto level = status.ok() ? spdlog::level::info
+                     : status.error_code() == grpc::StatusCode::INTERNAL ? spdlog::level::err
+                                                                         : spdlog::level::warn;
+  ctx_.logger->log(level, "request={} method={} robot={} object={} candidates={} status={} "
+                          "time={:.3f}s{}{}",
+                   log.request_id, method, log.robot_id.empty() ? "-" : log.robot_id,
+                   log.object_id.empty() ? "-" : log.object_id, log.candidates, code, seconds,
+                   status.ok() ? "" : " message=", status.error_message());
+  return status;
+}
+
+GraspService::PreparedRequest GraspService::prepare(const std::string& robot_id,
+                                                    const std::string& object_id,
+                                                    const v1::Pose* object_pose,
+                                                    const v1::RefineOptions& options,
+                                                    grpc::ServerContext* context,
+                                                    RequestLog& log) {
+  (void)context;
+  log.robot_id = robot_id;
+  log.object_id = object_id;
+  PreparedRequest prepared;
+  require(!robot_id.empty(), "robot_id: must not be empty");
+  require(!object_id.empty(), "object_id: must not be empty");
+  auto robot = ctx_.registry->find_robot(robot_id);
+  if (!robot) {
+    throw RpcError({grpc::StatusCode::NOT_FOUND,
+                    "robot_id '" + robot_id + "': no such robot on this server (register it)"});
+  }
+  auto object = ctx_.registry->find_object(object_id);
+  if (!object) {
+    throw RpcError({grpc::StatusCode::NOT_FOUND,
+                    "object_id '" + object_id + "': no such object on this server (register it)"});
+  }
+  prepared.robot = std::move(*robot);
+  prepared.object = std::move(*object);
+  if (object_pose != nullptr) prepared.X_WO = to_isometry(*object_pose, "object_pose");
+  prepared.settings = std::make_shared<const RefineSettings>(to_refine_settings(options, "options"));
+  return prepared;
+}
+
+WorkerPool::Job GraspService::make_job(JobKind kind, std::shared_ptr<const CandidateJob> job,
+                                       std::shared_ptr<StopSignal> stop,
+                                       std::shared_ptr<OutcomeQueue> outcomes) const {
+  return [kind, job = std::move(job), stop = std::move(stop), outcomes = std::move(outcomes),
+          solver = ctx_.solver, metrics = ctx_.metrics]() noexcept {
+    SolveOutcome outcome;
+    if (stop->stop_requested()) {
+      outcome.status = grpc::Status(grpc::StatusCode::CANCELLED,
+                                    "skipped: the request was cancelled, timed out or failed");
+    } else {
+      const auto start = Clock::now();
+      try {
+        switch (kind) {
+          case JobKind::kRefine: outcome = solver->refine(*job, *stop); break;
+          case JobKind::kEvaluate: outcome = solver->evaluate(*job, *stop); break;
+          case JobKind::kGenerateTrial: outcome = solver->generate_trial(*job, *stop); break;
+        }
+      } catch (const InputError& error) {
+        outcome.status = invalid_argument(error.what());
+      } catch (const std::exception& error) {
+        outcome.status = grpc::Status(grpc::StatusCode::INTERNAL,
+                                      std::string("solver failed: ") + error.what());
+      } catch (...) {
+        outcome.status = grpc::Status(grpc::StatusCode::INTERNAL, "solver failed");
+      }
+      outcome.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
+      metrics->record_candidate(kind_name(static_cast<int>(kind)), outcome.wall_time_s);
+    }
+    outcome.result.set_candidate_index(job->index);
+    const bool failed = !outcome.status.ok();
+    // Push before stopping the others: their "skipped" outcomes then queue behind the cause.
+    outcomes->push(std::move(outcome));
+    if (failed && kind != JobKind::kGenerateTrial) stop->request_stop();
+  };
+}
+
+grpc::Status GraspService::run_batch(
+    JobKind kind, grpc::ServerContext* context, const PreparedRequest& prepared,
+    const google::protobuf::RepeatedPtrField<v1::Candidate>& candidates,
+    const char* candidates_field, google::protobuf::RepeatedPtrField<v1::GraspResult>* results) {
+  const std::size_t count = static_cast<std::size_t>(candidates.size());
+  if (count == 0) return invalid_argument(std::string(candidates_field) + ": at least one is required");
+
+  auto stop = std::make_shared<StopSignal>(steady_deadline(*context));
+  auto outcomes = std::make_shared<OutcomeQueue>();
+  std::vector<WorkerPool::Job> jobs;
+  jobs.reserve(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    auto job = std::make_shared<CandidateJob>();
+    job->robot = prepared.robot.model;
+    job->object = prepared.object.model;
+    job->X_WO = prepared.X_WO;
+    job->settings = prepared.settings;
+    job->configuration =
+        to_configuration(*job->robot, candidates[static_cast<int>(i)],
+                         std::string(candidates_field) + "[" + std::to_string(i) + "]");
+    job->index = static_cast<std::uint32_t>(i);
+    job->seed = candidate_seed(prepared.settings->seed, i);
+    jobs.push_back(make_job(kind, std::move(job), stop, outcomes));
+  }
+  if (!ctx_.pool->try_submit(jobs)) return resource_exhausted(count, *ctx_.pool);
+
+  results->Clear();
+  results->Reserve(static_cast<int>(count));
+  for (std::size_t i = 0; i < count; ++i) results->Add();
+  for (std::size_t received = 0; received < count;) {
+    if (context->IsCancelled()) {
+      stop->request_stop();  // queued jobs are skipped, running solvers see stop_requested()
+      return {grpc::StatusCode::CANCELLED, "cancelled by the client or its deadline"};
+    }
+    if (Clock::now() >= stop->deadline()) {
+      stop->request_stop();
+      return {grpc::StatusCode::DEADLINE_EXCEEDED, "the deadline passed before every candidate "
+                                                   "was done (" + std::to_string(received) +
+                                                   " of " + std::to_string(count) + ")"};
+    }
+    std::optional<SolveOutcome> outcome = outcomes->pop_for(kPollInterval);
+    if (!outcome) continue;
+    ++received;
+    const std::uint32_t index = outcome->result.candidate_index();
+    if (!outcome->status.ok()) {
+      stop->request_stop();
+      return {outcome->status.error_code(), std::string(candidates_field) + "[" +
+                                                std::to_string(index) +
+                                                "]: " + outcome->status.error_message()};
+    }
+    outcome->result.set_solve_time(outcome->result.solve_time() > 0.0 ? outcome->result.solve_time()
+                                                                       : outcome->wall_time_s);
+    results->Mutable(static_cast<int>(index))->Swap(&outcome->result);
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status GraspService::RegisterRobot(grpc::ServerContext* context,
+                                         const v1::RegisterRobotRequest* request,
+                                         v1::RegisterRobotResponse* response) {
+  return handle("RegisterRobot", context, [&](RequestLog& log) {
+    const RobotSource source = to_robot_source(*request);
+    const Registration<CachedRobot> registration = ctx_.registry->register_robot(source);
+    log.robot_id = registration.entry.id;
+    response->set_robot_id(registration.entry.id);
+    response->set_already_registered(registration.already_registered);
+    fill_robot_info(registration.entry, response->mutable_robot());
+    return grpc::Status::OK;
+  });
+}
+
+grpc::Status GraspService::RegisterObject(grpc::ServerContext* context,
+                                          const v1::RegisterObjectRequest* request,
+                                          v1::RegisterObjectResponse* response) {
+  return handle("RegisterObject", context, [&](RequestLog& log) {
+    const ObjectSource source = to_object_source(*request);
+    const Registration<CachedObject> registration = ctx_.registry->register_object(source);
+    log.object_id = registration.entry.id;
+    response->set_object_id(registration.entry.id);
+    response->set_already_registered(registration.already_registered);
+    fill_object_info(registration.entry, response->mutable_object());
+    return grpc::Status::OK;
+  });
+}
+
+grpc::Status GraspService::GetRobot(grpc::ServerContext* context,
+                                    const v1::GetRobotRequest* request, v1::RobotInfo* response) {
+  return handle("GetRobot", context, [&](RequestLog& log) {
+    log.robot_id = request->robot_id();
+    auto robot = ctx_.registry->find_robot(request->robot_id());
+    if (!robot) {
+      return grpc::Status(grpc::StatusCode::NOT_FOUND,
+                          "robot_id '" + request->robot_id() + "': no such robot on this server");
+    }
+    fill_robot_info(*robot, response);
+    return grpc::Status::OK;
+  });
+}
+
+grpc::Status GraspService::GetObject(grpc::ServerContext* context,
+                                     const v1::GetObjectRequest* request,
+                                     v1::ObjectInfo* response) {
+  return handle("GetObject", context, [&](RequestLog& log) {
+    log.object_id = request->object_id();
+    auto object = ctx_.registry->find_object(request->object_id());
+    if (!object) {
+      return grpc::Status(grpc::StatusCode::NOT_FOUND, "object_id '" + request->object_id() +
+                                                           "': no such object on this server");
+    }
+    fill_object_info(*object, response);
+    return grpc::Status::OK;
+  });
+}
+
+grpc::Status GraspService::ListModels(grpc::ServerContext* context, const v1::ListModelsRequest*,
+                                      v1::ListModelsResponse* response) {
+  return handle("ListModels", context, [&](RequestLog&) {
+    for (const CachedRobot& robot : ctx_.registry->robots()) {
+      fill_robot_info(robot, response->add_robots());
+    }
+    for (const CachedObject& object : ctx_.registry->objects()) {
+      fill_object_info(object, response->add_objects());
+    }
+    response->set_cache_bytes(ctx_.registry->stats().evictable_bytes);
+    response->set_cache_budget_bytes(ctx_.registry->budget_bytes());
+    return grpc::Status::OK;
+  });
+}
+
+grpc::Status GraspService::Refine(grpc::ServerContext* context, const v1::RefineRequest* request,
+                                  v1::RefineResponse* response) {
+  return handle("Refine", context, [&](RequestLog& log) {
+    log.candidates = static_cast<std::size_t>(request->candidates_size());
+    const PreparedRequest prepared =
+        prepare(request->robot_id(), request->object_id(),
+                request->has_object_pose() ? &request->object_pose() : nullptr,
+                request->options(), context, log);
+    return run_batch(JobKind::kRefine, context, prepared, request->candidates(), "candidates",
+                     response->mutable_results());
+  });
+}
+
+grpc::Status GraspService::Evaluate(grpc::ServerContext* context,
+                                    const v1::EvaluateRequest* request,
+                                    v1::EvaluateResponse* response) {
+  return handle("Evaluate", context, [&](RequestLog& log) {
+    log.candidates = static_cast<std::size_t>(request->grasps_size());
+    const PreparedRequest prepared =
+        prepare(request->robot_id(), request->object_id(),
+                request->has_object_pose() ? &request->object_pose() : nullptr,
+                request->options(), context, log);
+    return run_batch(JobKind::kEvaluate, context, prepared, request->grasps(), "grasps",
+                     response->mutable_results());
+  });
+}
+
+grpc::Status GraspService::RefineStream(
+    grpc::ServerContext* context,
+    grpc::ServerReaderWriter<v1::RefineStreamResponse, v1::RefineStreamRequest>* stream) {
+  return handle("RefineStream", context, [&](RequestLog& log) {
+    v1::RefineStreamRequest message;
+    if (!stream->Read(&message)) return grpc::Status::OK;  // the client sent nothing
+    if (message.item_case() != v1::RefineStreamRequest::kSetup) {
+      return invalid_argument("setup: the first message of a RefineStream must be the setup");
+    }
+    const v1::RefineSetup& setup = message.setup();
+    const PreparedRequest prepared =
+        prepare(setup.robot_id(), setup.object_id(),
+                setup.has_object_pose() ? &setup.object_pose() : nullptr, setup.options(),
+                context, log);
+
+    auto stop = std::make_shared<StopSignal>(steady_deadline(*context));
+    auto outcomes = std::make_shared<OutcomeQueue>();
+    // In-band answers that never reach the pool (bad candidate, full queue).
+    std::mutex direct_mutex;
+    std::vector<v1::RefineStreamResponse> direct_answers;
+    std::counting_semaphore<> window(static_cast<std::ptrdiff_t>(ctx_.stream_window));
+    std::atomic<std::size_t> expected{0};
+    std::atomic<bool> reading_done{false};
+    std::atomic<bool> write_failed{false};
+
+    // The writer: answers in completion order while this thread keeps reading.
+    std::thread writer([&] {
+      std::size_t written = 0;
+      for (;;) {
+        std::vector<v1::RefineStreamResponse> answers;
+        {
+          std::lock_guard lock(direct_mutex);
+          answers.swap(direct_answers);
+        }
+        if (std::optional<SolveOutcome> outcome = outcomes->pop_for(kPollInterval)) {
+          v1::RefineStreamResponse& answer = answers.emplace_back();
+          answer.set_candidate_index(outcome->result.candidate_index());
+          if (outcome->status.ok()) {
+            if (outcome->result.solve_time() <= 0.0) {
+              outcome->result.set_solve_time(outcome->wall_time_s);
+            }
+            answer.mutable_result()->Swap(&outcome->result);
+          } else {
+            answer.mutable_error()->set_code(static_cast<int>(outcome->status.error_code()));
+            answer.mutable_error()->set_message(outcome->status.error_message());
+          }
+        }
+        for (v1::RefineStreamResponse& answer : answers) {
+          if (!write_failed && !stream->Write(answer)) write_failed = true;
+          ++written;
+          window.release();
+        }
+        if (reading_done && written == expected) return;
+        if (context->IsCancelled() || write_failed) {
+          stop->request_stop();
+          if (reading_done) return;
+        }
+      }
+    });
+
+    std::size_t index = 0;
+    while (!context->IsCancelled() && !write_failed) {
+      // Backpressure: read no further ahead than the window of unanswered candidates.
+      while (!window.try_acquire_for(kPollInterval)) {
+        if (context->IsCancelled() || write_failed) break;
+      }
+      if (context->IsCancelled() || write_failed) break;
+      if (!stream->Read(&message)) {
+        window.release();
+        break;
+      }
+      const std::uint32_t candidate_index = static_cast<std::uint32_t>(index++);
+      log.candidates = index;
+      ++expected;
+      v1::RefineStreamResponse direct;
+      direct.set_candidate_index(candidate_index);
+      try {
+        if (message.item_case() != v1::RefineStreamRequest::kCandidate) {
+          throw InputError("candidate: expected a candidate message (the setup comes only once)");
+        }
+        auto job = std::make_shared<CandidateJob>();
+        job->robot = prepared.robot.model;
+        job->object = prepared.object.model;
+        job->X_WO = prepared.X_WO;
+        job->settings = prepared.settings;
+        job->configuration = to_configuration(*job->robot, message.candidate(), "candidate");
+        job->index = candidate_index;
+        job->seed = candidate_seed(prepared.settings->seed, candidate_index);
+        if (ctx_.pool->try_submit(make_job(JobKind::kRefine, std::move(job), stop, outcomes))) {
+          continue;
+        }
+        const grpc::Status full = resource_exhausted(1, *ctx_.pool);
+        direct.mutable_error()->set_code(static_cast<int>(full.error_code()));
+        direct.mutable_error()->set_message(full.error_message());
+      } catch (const InputError& error) {
+        direct.mutable_error()->set_code(static_cast<int>(grpc::StatusCode::INVALID_ARGUMENT));
+        direct.mutable_error()->set_message(error.what());
+      }
+      std::lock_guard lock(direct_mutex);
+      direct_answers.push_back(std::move(direct));
+    }
+    reading_done = true;
+    writer.join();
+    if (context->IsCancelled()) {
+      return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled by the client or its deadline");
+    }
+    if (write_failed) return grpc::Status(grpc::StatusCode::UNAVAILABLE, "the client went away");
+    return grpc::Status::OK;
+  });
+}
+
+grpc::Status GraspService::Generate(grpc::ServerContext* context,
+                                    const v1::GenerateRequest* request,
+                                    grpc::ServerWriter<v1::GenerateResponse>* writer) {
+  return handle("Generate", context, [&](RequestLog& log) {
+    const PreparedRequest prepared =
+        prepare(request->robot_id(), request->object_id(),
+                request->has_object_pose() ? &request->object_pose() : nullptr,
+                request->options(), context, log);
+    require(request->num_grasps() >= 1, "num_grasps: must be at least 1");
+    double time_limit_s = 60.0;
+    if (request->has_time_limit()) {
+      time_limit_s = request->time_limit();
+      require(std::isfinite(time_limit_s) && time_limit_s > 0.0,
+              "time_limit: must be finite and > 0");
+    }
+    // Trials stop at the earlier of the client's deadline and the time limit.
+    const auto limit = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                          std::chrono::duration<double>(time_limit_s));
+    auto stop = std::make_shared<StopSignal>(std::min(limit, steady_deadline(*context)));
+    auto outcomes = std::make_shared<OutcomeQueue>();
+    const std::size_t parallel = ctx_.pool->num_threads();
+    std::uint32_t next_trial = 0;
+    std::size_t in_flight = 0;
+    std::uint32_t found = 0;
+    auto submit_trials = [&] {
+      while (in_flight < parallel && !stop->stop_requested()) {
+        auto job = std::make_shared<CandidateJob>();
+        job->robot = prepared.robot.model;
+        job->object = prepared.object.model;
+        job->X_WO = prepared.X_WO;
+        job->settings = prepared.settings;
+        job->configuration.joint_positions = prepared.robot.model->nominal_q().tail(
+            prepared.robot.model->nq() - prepared.robot.model->num_base_coordinates());
+        job->index = next_trial;
+        job->seed = candidate_seed(prepared.settings->seed, next_trial);
+        if (!ctx_.pool->try_submit(make_job(JobKind::kGenerateTrial, std::move(job), stop,
+                                            outcomes))) {
+          if (in_flight == 0) throw RpcError(resource_exhausted(1, *ctx_.pool));
+          return;  // the queue is busy: refill when a trial finishes
+        }
+        ++next_trial;
+        ++in_flight;
+      }
+    };
+    submit_trials();
+    while (in_flight > 0) {
+      if (context->IsCancelled()) stop->request_stop();
+      std::optional<SolveOutcome> outcome = outcomes->pop_for(kPollInterval);
+      if (!outcome) continue;
+      --in_flight;
+      log.candidates = next_trial;
+      if (outcome->status.error_code() == grpc::StatusCode::CANCELLED && stop->stop_requested()) {
+        continue;  // skipped after the limit
+      }
+      if (!outcome->status.ok()) {
+        stop->request_stop();
+        return grpc::Status(outcome->status.error_code(),
+                            "trial " + std::to_string(outcome->result.candidate_index()) + ": " +
+                                outcome->status.error_message());
+      }
+      if (outcome->result.feasible() && found < request->num_grasps()) {
+        v1::GenerateResponse response;
+        response.set_solves(outcome->solves);
+        response.set_trial_time(outcome->wall_time_s);
+        response.mutable_result()->Swap(&outcome->result);
+        if (!writer->Write(response)) {
+          stop->request_stop();
+          return grpc::Status(grpc::StatusCode::UNAVAILABLE, "the client went away");
+        }
+        if (++found == request->num_grasps()) stop->request_stop();
+      }
+      submit_trials();
+    }
+    if (context->IsCancelled()) {
+      return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled by the client or its deadline");
+    }
+    return grpc::Status::OK;  // num_grasps found, or the time limit passed (count the results)
+  });
+}
+
+}  // namespace frogger::server

@@ -1,0 +1,206 @@
+#pragma once
+// ModelCache: a thread-safe, content-addressed cache of immutable models with
+//   * single flight: concurrent requests for the same missing id build it once, the others wait
+//     for that build (and see its exception if it fails; a failed build is not cached);
+//   * LRU eviction of unpinned entries while their estimated bytes exceed the budget;
+//   * pinned entries (the built-in models), never evicted and not counted against the budget.
+// Values are shared immutable handles (e.g. std::shared_ptr<const RobotModel>), so an evicted
+// model stays alive for the requests still using it.
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <future>
+#include <list>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+namespace frogger::server {
+
+template <typename Value>
+class ModelCache {
+ public:
+  /// A built value and its estimated resident size.
+  struct Built {
+    Value value;
+    std::size_t bytes = 0;
+  };
+  using Builder = std::function<Built()>;
+
+  struct Lookup {
+    Value value;
+    bool built_now = false;  ///< false: found in the cache (or built by a concurrent caller)
+  };
+
+  struct Stats {
+    std::size_t entries = 0;
+    std::size_t pinned_entries = 0;
+    std::size_t evictable_bytes = 0;
+    std::size_t pinned_bytes = 0;
+    std::uint64_t hits = 0;
+    std::uint64_t misses = 0;
+    std::uint64_t evictions = 0;
+  };
+
+  /// An entry as listed by snapshot(), most recently used first among unpinned ones.
+  struct Listing {
+    std::string id;
+    Value value;
+    std::size_t bytes = 0;
+    bool pinned = false;
+  };
+
+  explicit ModelCache(std::size_t budget_bytes) : budget_bytes_(budget_bytes) {}
+
+  std::size_t budget_bytes() const { return budget_bytes_; }
+
+  /// The cached value for `id` (marking it most recently used), or nothing. Counts a hit or a
+  /// miss.
+  std::optional<Value> find(const std::string& id) {
+    std::lock_guard lock(mutex_);
+    auto it = entries_.find(id);
+    if (it == entries_.end()) {
+      ++stats_.misses;
+      return std::nullopt;
+    }
+    ++stats_.hits;
+    touch(it->second);
+    return it->second.value;
+  }
+
+  /// The value for `id`, built with `build` (outside the lock) when absent. Exceptions from
+  /// `build` propagate to this caller and to every caller waiting on the same id.
+  Lookup get_or_build(const std::string& id, const Builder& build) {
+    std::shared_future<Value> pending;
+    std::promise<Value> promise;
+    {
+      std::lock_guard lock(mutex_);
+      if (auto it = entries_.find(id); it != entries_.end()) {
+        ++stats_.hits;
+        touch(it->second);
+        return {it->second.value, false};
+      }
+      if (auto it = in_flight_.find(id); it != in_flight_.end()) {
+        ++stats_.hits;  // served without building
+        pending = it->second;
+      } else {
+        ++stats_.misses;
+        in_flight_.emplace(id, promise.get_future().share());
+      }
+    }
+    if (pending.valid()) return {pending.get(), false};
+
+    try {
+      Built built = build();
+      {
+        std::lock_guard lock(mutex_);
+        insert_locked(id, built.value, built.bytes, /*pinned=*/false);
+        in_flight_.erase(id);
+      }
+      promise.set_value(built.value);
+      return {std::move(built.value), true};
+    } catch (...) {
+      {
+        std::lock_guard lock(mutex_);
+        in_flight_.erase(id);
+      }
+      promise.set_exception(std::current_exception());
+      throw;
+    }
+  }
+
+  /// Inserts (or replaces) a pinned entry: never evicted, outside the budget.
+  void insert_pinned(const std::string& id, Value value, std::size_t bytes) {
+    std::lock_guard lock(mutex_);
+    insert_locked(id, std::move(value), bytes, /*pinned=*/true);
+  }
+
+  bool contains(const std::string& id) const {
+    std::lock_guard lock(mutex_);
+    return entries_.count(id) != 0;
+  }
+
+  /// All entries: pinned ones first (in insertion order), then unpinned ones from the most to
+  /// the least recently used.
+  std::vector<Listing> snapshot() const {
+    std::lock_guard lock(mutex_);
+    std::vector<Listing> listing;
+    listing.reserve(entries_.size());
+    for (const std::string& id : pinned_order_) {
+      const Entry& entry = entries_.at(id);
+      listing.push_back({id, entry.value, entry.bytes, true});
+    }
+    for (const std::string& id : lru_) {
+      const Entry& entry = entries_.at(id);
+      listing.push_back({id, entry.value, entry.bytes, false});
+    }
+    return listing;
+  }
+
+  Stats stats() const {
+    std::lock_guard lock(mutex_);
+    return stats_;
+  }
+
+ private:
+  struct Entry {
+    Value value;
+    std::size_t bytes = 0;
+    bool pinned = false;
+    typename std::list<std::string>::iterator lru_position;  ///< valid when !pinned
+  };
+
+  void touch(Entry& entry) {
+    if (!entry.pinned) lru_.splice(lru_.begin(), lru_, entry.lru_position);
+  }
+
+  void erase_locked(typename std::unordered_map<std::string, Entry>::iterator it) {
+    Entry& entry = it->second;
+    if (entry.pinned) {
+      stats_.pinned_bytes -= entry.bytes;
+      --stats_.pinned_entries;
+      std::erase(pinned_order_, it->first);
+    } else {
+      stats_.evictable_bytes -= entry.bytes;
+      lru_.erase(entry.lru_position);
+    }
+    --stats_.entries;
+    entries_.erase(it);
+  }
+
+  void insert_locked(const std::string& id, Value value, std::size_t bytes, bool pinned) {
+    if (auto it = entries_.find(id); it != entries_.end()) erase_locked(it);
+    Entry entry{std::move(value), bytes, pinned, {}};
+    if (pinned) {
+      pinned_order_.push_back(id);
+      stats_.pinned_bytes += bytes;
+      ++stats_.pinned_entries;
+    } else {
+      lru_.push_front(id);
+      entry.lru_position = lru_.begin();
+      stats_.evictable_bytes += bytes;
+    }
+    ++stats_.entries;
+    entries_.emplace(id, std::move(entry));
+    // The newest entry is evicted last; if it alone exceeds the budget it goes too (the caller
+    // still holds its value for the current request).
+    while (stats_.evictable_bytes > budget_bytes_ && !lru_.empty()) {
+      erase_locked(entries_.find(lru_.back()));
+      ++stats_.evictions;
+    }
+  }
+
+  const std::size_t budget_bytes_;
+  mutable std::mutex mutex_;
+  std::unordered_map<std::string, Entry> entries_;
+  std::list<std::string> lru_;  ///< unpinned ids, most recently used first
+  std::vector<std::string> pinned_order_;
+  std::unordered_map<std::string, std::shared_future<Value>> in_flight_;
+  Stats stats_;
+};
+
+}  // namespace frogger::server

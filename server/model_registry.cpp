@@ -1,0 +1,193 @@
+#include "model_registry.hpp"
+
+#include <algorithm>
+#include <map>
+
+#include "common/error.hpp"
+#include "content_hash.hpp"
+
+namespace frogger::server {
+
+namespace {
+
+// Cache keys keep robots and objects apart even if a built-in robot and object shared a name.
+std::string robot_key(const std::string& id) { return "robot/" + id; }
+std::string object_key(const std::string& id) { return "object/" + id; }
+
+std::string last_path_component(const std::string& filename) {
+  const std::size_t slash = filename.find_last_of("/\\");
+  return slash == std::string::npos ? filename : filename.substr(slash + 1);
+}
+
+// Resolves URDF mesh filenames against the uploaded files: an exact match first, then a unique
+// match of the last path component (clients often send "meshes/x.stl" for
+// "package://pkg/meshes/x.stl").
+MeshResolver make_mesh_resolver(const RobotSource& source) {
+  auto files = std::make_shared<std::map<std::string, const std::string*>>();
+  for (const auto& [filename, bytes] : source.meshes) (*files)[filename] = &bytes;
+  return [files](const std::string& filename) -> std::string {
+    if (auto it = files->find(filename); it != files->end()) return *it->second;
+    const std::string wanted = last_path_component(filename);
+    const std::string* match = nullptr;
+    int matches = 0;
+    for (const auto& [name, bytes] : *files) {
+      if (last_path_component(name) == wanted) {
+        match = bytes;
+        ++matches;
+      }
+    }
+    if (matches == 1) return *match;
+    std::string sent;
+    for (const auto& [name, bytes] : *files) sent += (sent.empty() ? "" : ", ") + name;
+    throw InputError("meshes: the URDF references '" + filename + "' but " +
+                     (matches > 1 ? "several uploaded files end in '" + wanted + "'"
+                                  : "no uploaded file matches it") +
+                     " (uploaded: " + (sent.empty() ? "none" : sent) + ")");
+  };
+}
+
+void hash_vector(ContentHasher& hasher, const Eigen::Vector3d& v) {
+  hasher.add_double(v.x()).add_double(v.y()).add_double(v.z());
+}
+
+template <typename T>
+std::size_t vector_bytes(const std::vector<T>& v) {
+  return v.capacity() * sizeof(T);
+}
+
+}  // namespace
+
+std::string robot_content_id(const RobotSource& source) {
+  std::vector<const std::pair<std::string, std::string>*> meshes;
+  for (const auto& mesh : source.meshes) meshes.push_back(&mesh);
+  std::sort(meshes.begin(), meshes.end(), [](auto* a, auto* b) { return *a < *b; });
+  ContentHasher hasher("frogger.robot.v1");
+  hasher.add_bytes(source.urdf).add_bytes(source.hand_spec).add_uint(meshes.size());
+  for (const auto* mesh : meshes) hasher.add_bytes(mesh->first).add_bytes(mesh->second);
+  return hasher.finish_id();
+}
+
+std::string object_content_id(const ObjectSource& source) {
+  if (const auto* mesh = std::get_if<MeshObjectSource>(&source)) {
+    ContentHasher hasher("frogger.object.mesh.v1");
+    hasher.add_bytes(mesh->bytes).add_bytes(normalize_format_hint(mesh->format));
+    hasher.add_double(mesh->scale);
+    return hasher.finish_id();
+  }
+  const Primitive& primitive = std::get<Primitive>(source);
+  ContentHasher hasher("frogger.object.primitive.v1");
+  hasher.add_bytes(to_string(primitive.shape));
+  // Only the dimensions the shape uses, so that unused fields cannot change the id.
+  switch (primitive.shape) {
+    case PrimitiveShape::kSphere: hasher.add_double(primitive.radius); break;
+    case PrimitiveShape::kBox: hash_vector(hasher, primitive.size); break;
+    case PrimitiveShape::kCylinder:
+    case PrimitiveShape::kCapsule:
+      hasher.add_double(primitive.radius).add_double(primitive.length);
+      break;
+    case PrimitiveShape::kEllipsoid: hash_vector(hasher, primitive.semi_axes); break;
+  }
+  return hasher.finish_id();
+}
+
+std::size_t estimate_memory_bytes(const RobotModel& robot) {
+  std::size_t bytes = sizeof(RobotModel);
+  for (const Link& link : robot.links()) {
+    bytes += sizeof(Link) + link.name.capacity() + vector_bytes(link.child_joints) +
+             vector_bytes(link.supporting_joints) + vector_bytes(link.collision_shapes);
+    for (const CollisionShape& shape : link.collision_shapes) {
+      // FCL keeps its own copy of a convex hull, so hulls count twice; 512 bytes covers an FCL
+      // primitive's object and bounding data.
+      if (shape.hull_vertices) bytes += 2 * vector_bytes(*shape.hull_vertices);
+      if (shape.hull_triangles) bytes += 2 * vector_bytes(*shape.hull_triangles);
+      bytes += 512 + shape.name.capacity() + shape.mesh_filename.capacity();
+    }
+  }
+  for (const Joint& joint : robot.joints()) bytes += sizeof(Joint) + joint.name.capacity();
+  for (const std::string& name : robot.coordinate_names()) bytes += sizeof(name) + name.capacity();
+  const auto nq = static_cast<std::size_t>(robot.nq());
+  bytes += (4 + robot.couplings().size()) * nq * sizeof(double);
+  bytes += robot.collision_pairs().size() * sizeof(std::pair<int, int>);
+  return bytes;
+}
+
+ModelRegistry::ModelRegistry(std::size_t budget_bytes) : cache_(budget_bytes) {}
+
+Registration<CachedRobot> ModelRegistry::register_robot(const RobotSource& source) {
+  const std::string id = robot_content_id(source);
+  auto lookup = cache_.get_or_build(robot_key(id), [&] {
+    RobotModelPtr model = RobotModel::from_strings(source.urdf, source.hand_spec,
+                                                   make_mesh_resolver(source), "urdf", "hand_spec");
+    CachedRobot entry{id, model, false, estimate_memory_bytes(*model)};
+    const std::size_t bytes = entry.memory_bytes;
+    return decltype(cache_)::Built{std::move(entry), bytes};
+  });
+  return {std::get<CachedRobot>(lookup.value), !lookup.built_now};
+}
+
+Registration<CachedObject> ModelRegistry::register_object(const ObjectSource& source) {
+  const std::string id = object_content_id(source);
+  auto lookup = cache_.get_or_build(object_key(id), [&] {
+    CachedObject entry;
+    entry.id = id;
+    if (const auto* mesh = std::get_if<MeshObjectSource>(&source)) {
+      MeshLoadOptions options;
+      options.scale = mesh->scale;
+      entry.model = ObjectModel::from_bytes(mesh->bytes, mesh->format, options);
+      entry.name = "mesh";
+    } else {
+      const Primitive& primitive = std::get<Primitive>(source);
+      entry.model = ObjectModel::from_primitive(primitive);
+      entry.name = to_string(primitive.shape);
+    }
+    entry.memory_bytes = entry.model->memory_bytes();
+    const std::size_t bytes = entry.memory_bytes;
+    return decltype(cache_)::Built{std::move(entry), bytes};
+  });
+  return {std::get<CachedObject>(lookup.value), !lookup.built_now};
+}
+
+std::optional<CachedRobot> ModelRegistry::find_robot(const std::string& id) {
+  auto value = cache_.find(robot_key(id));
+  if (!value) return std::nullopt;
+  return std::get<CachedRobot>(*value);
+}
+
+std::optional<CachedObject> ModelRegistry::find_object(const std::string& id) {
+  auto value = cache_.find(object_key(id));
+  if (!value) return std::nullopt;
+  return std::get<CachedObject>(*value);
+}
+
+void ModelRegistry::add_builtin_robot(const std::string& name, RobotModelPtr model) {
+  CachedRobot entry{name, std::move(model), true, 0};
+  entry.memory_bytes = estimate_memory_bytes(*entry.model);
+  const std::size_t bytes = entry.memory_bytes;
+  cache_.insert_pinned(robot_key(name), std::move(entry), bytes);
+}
+
+void ModelRegistry::add_builtin_object(const std::string& name,
+                                       std::shared_ptr<const ObjectModel> model) {
+  CachedObject entry{name, std::move(model), name, true, 0};
+  entry.memory_bytes = entry.model->memory_bytes();
+  const std::size_t bytes = entry.memory_bytes;
+  cache_.insert_pinned(object_key(name), std::move(entry), bytes);
+}
+
+std::vector<CachedRobot> ModelRegistry::robots() const {
+  std::vector<CachedRobot> result;
+  for (auto& listing : cache_.snapshot()) {
+    if (auto* robot = std::get_if<CachedRobot>(&listing.value)) result.push_back(*robot);
+  }
+  return result;
+}
+
+std::vector<CachedObject> ModelRegistry::objects() const {
+  std::vector<CachedObject> result;
+  for (auto& listing : cache_.snapshot()) {
+    if (auto* object = std::get_if<CachedObject>(&listing.value)) result.push_back(*object);
+  }
+  return result;
+}
+
+}  // namespace frogger::server

@@ -1,0 +1,49 @@
+# Server tests. Unit tests run the server in-process on an ephemeral loopback port with test
+# solvers; test_server_binary (label "integration") starts the real frogger-server executable.
+if(NOT TARGET frogger_server_core)
+  return()
+endif()
+# Imported targets are directory-scoped: find them here too.
+find_package(Protobuf REQUIRED)
+find_package(gRPC CONFIG REQUIRED)
+
+# Client stubs for the standard health and reflection services (test-only protos). The
+# reflection subset goes only into test_server_binary: in-process tests link gRPC's own
+# reflection library, whose descriptors would clash with it.
+set(server_test_proto_out ${CMAKE_CURRENT_BINARY_DIR}/generated)
+foreach(name health_check reflection_subset)
+  set(out ${server_test_proto_out}/${name})
+  add_custom_command(
+    OUTPUT ${out}.pb.cc ${out}.pb.h ${out}.grpc.pb.cc ${out}.grpc.pb.h
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${server_test_proto_out}
+    COMMAND protobuf::protoc --proto_path=${CMAKE_CURRENT_SOURCE_DIR}/protos
+      --cpp_out=${server_test_proto_out} --grpc_out=${server_test_proto_out}
+      --plugin=protoc-gen-grpc=$<TARGET_FILE:gRPC::grpc_cpp_plugin>
+      ${CMAKE_CURRENT_SOURCE_DIR}/protos/${name}.proto
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/protos/${name}.proto protobuf::protoc gRPC::grpc_cpp_plugin
+    VERBATIM)
+  add_library(frogger_test_${name}_proto STATIC ${out}.pb.cc ${out}.grpc.pb.cc)
+  target_include_directories(frogger_test_${name}_proto SYSTEM PUBLIC ${server_test_proto_out})
+  target_link_libraries(frogger_test_${name}_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
+endforeach()
+
+frogger_add_test(test_server_infrastructure
+  SOURCES test_content_hash.cpp test_model_cache.cpp test_worker_pool.cpp test_server_config.cpp
+          test_server_metrics.cpp
+  LIBS frogger_server_core
+  LABELS unit)
+
+frogger_add_test(test_grasp_service
+  SOURCES test_proto_conversions.cpp test_grasp_service.cpp
+  LIBS frogger_server_core frogger_test_health_check_proto
+  LABELS unit)
+target_include_directories(test_grasp_service SYSTEM PRIVATE ${FROGGER_HTTPLIB_INCLUDE_DIR})
+target_link_libraries(test_grasp_service PRIVATE ${FROGGER_HTTPLIB_LIBRARY})
+
+frogger_add_test(test_server_binary
+  SOURCES test_server_binary.cpp
+  LIBS frogger_proto frogger_test_health_check_proto frogger_test_reflection_subset_proto
+  LABELS integration)
+target_compile_definitions(test_server_binary PRIVATE
+  FROGGER_SERVER_BINARY="$<TARGET_FILE:frogger-server>")
+add_dependencies(test_server_binary frogger-server)
