@@ -7,7 +7,7 @@ target_include_directories(frogger_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(frogger_common INTERFACE Eigen3::Eigen)
 target_compile_definitions(frogger_common INTERFACE FROGGER_ASSETS_DIR="${FROGGER_ASSETS_DIR}")
 
-set(FROGGER_ENGINE_MODULES robot object metrics)
+set(FROGGER_ENGINE_MODULES robot object metrics collision sampler refine)
 add_library(frogger_engine INTERFACE)
 foreach(module IN LISTS FROGGER_ENGINE_MODULES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)

@@ -1,0 +1,4 @@
+frogger_add_test(test_von_mises_fisher SOURCES test_von_mises_fisher.cpp LIBS frogger_sampler LABELS unit)
+frogger_add_test(test_palm_axes SOURCES test_palm_axes.cpp LIBS frogger_sampler LABELS unit)
+frogger_add_test(test_palm_fingertip_ik SOURCES test_palm_fingertip_ik.cpp LIBS frogger_sampler LABELS unit)
+frogger_add_test(test_heuristic_sampler SOURCES test_heuristic_sampler.cpp LIBS frogger_sampler LABELS unit)
