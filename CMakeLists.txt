@@ -49,6 +49,12 @@ set(FROGGER_ASSETS_DIR "${PROJECT_SOURCE_DIR}/assets")
 set(FROGGER_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared")
 
 add_subdirectory(engine)
+# The gRPC API and server (proto/ and server/ bring their own CMakeLists when present).
+foreach(dir proto server)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
 add_subdirectory(client)
 
 if(FROGGER_BUILD_TESTS)
