@@ -1,0 +1,416 @@
+#include "collision/collision_evaluator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
+
+#include "collision/lowest_point.hpp"
+#include "collision/shape_sampling.hpp"
+#include "collision/sphere_cover.hpp"
+#include "common/error.hpp"
+#include "robot/kinematics.hpp"
+
+namespace frogger {
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+// Below this separation of the witness points the normal is taken from the pair's history.
+constexpr double kDegenerateSeparation = 1e-9;
+// Exact check: sampling of shapes overlapping a mesh object (finer than the solver's).
+constexpr double kExactSampleSpacing = 1e-3;
+constexpr int kExactMaxSampleDivisions = 40;
+// Exact check: value reported for geometries that intersect with no measurable depth.
+constexpr double kTouchingOverlap = -1e-12;
+
+// Lower bound on the distance between two axis-aligned boxes (0 when they overlap).
+double aabb_distance(const Eigen::Vector3d& lo1, const Eigen::Vector3d& hi1,
+                     const Eigen::Vector3d& lo2, const Eigen::Vector3d& hi2) {
+  const Eigen::Vector3d gap = (lo2 - hi1).cwiseMax(lo1 - hi2).cwiseMax(0.0);
+  return gap.norm();
+}
+
+// Witness points from FCL with a = nearest point on A, b on B: φ = n̂ᵀ(a − b), so n̂ points from
+// b to a when apart and is flipped when overlapping (then a is A's deepest point inside B).
+void set_normal_from_witnesses(ShapeDistance& d) {
+  const Eigen::Vector3d diff = d.p_WA - d.p_WB;
+  const double separation = diff.norm();
+  if (separation > kDegenerateSeparation) {
+    d.normal_W = (d.phi < 0.0 ? -1.0 : 1.0) * diff / separation;
+    d.normal_defined = true;
+  }
+}
+
+void keep_minimum(ShapeDistance& best, const ShapeDistance& candidate) {
+  if (candidate.phi < best.phi) best = candidate;
+}
+
+fcl::Transform3d to_fcl(const Eigen::Isometry3d& X) {
+  fcl::Transform3d t = fcl::Transform3d::Identity();
+  t.linear() = X.linear();
+  t.translation() = X.translation();
+  return t;
+}
+
+}  // namespace
+
+CollisionEvaluator::CollisionEvaluator(std::shared_ptr<const CollisionScene> scene)
+    : scene_(std::move(scene)) {
+  require(scene_ != nullptr, "collision evaluator: scene is null");
+  const int n = scene_->num_constraints();
+  const int nq = scene_->robot().nq();
+  witnesses_.resize(static_cast<size_t>(n));
+  // Before any history, the world z axis is as good a guess as any for a degenerate pair.
+  last_normal_W_.assign(static_cast<size_t>(n), Eigen::Vector3d::UnitZ());
+  const size_t num_shapes = scene_->shapes().size();
+  X_WG_.resize(num_shapes, Eigen::Isometry3d::Identity());
+  aabb_lower_W_.resize(num_shapes, Eigen::Vector3d::Zero());
+  aabb_upper_W_.resize(num_shapes, Eigen::Vector3d::Zero());
+  J_a_.setZero(3, nq);
+  J_b_.setZero(3, nq);
+  distance_request_ = fcl::DistanceRequestd(true, false, 0.0, 0.0, 1e-8, fcl::GST_LIBCCD);
+  collision_request_ = fcl::CollisionRequestd(1, true);
+  collision_result_.clear();
+}
+
+void CollisionEvaluator::update_shape_poses(const KinematicsData& kin) {
+  const std::vector<ShapeCollisionData>& shapes = scene_->shapes();
+  // Checked without building the message up front: evaluate() must not allocate.
+  if (kin.R_WL.size() != scene_->robot().links().size()) {
+    throw InputError("collision evaluator: kinematics data belongs to another robot");
+  }
+  for (size_t s = 0; s < shapes.size(); ++s) {
+    const ShapeCollisionData& data = shapes[s];
+    const size_t l = static_cast<size_t>(data.link);
+    Eigen::Isometry3d X_WL = Eigen::Isometry3d::Identity();
+    X_WL.linear() = kin.R_WL[l];
+    X_WL.translation() = kin.p_WL[l];
+    X_WG_[s] = X_WL * data.shape->X_LG;
+    const Eigen::Vector3d center_W = X_WG_[s] * data.aabb_center_G;
+    const Eigen::Vector3d half_W = X_WG_[s].linear().cwiseAbs() * data.aabb_half_extents_G;
+    aabb_lower_W_[s] = center_W - half_W;
+    aabb_upper_W_[s] = center_W + half_W;
+  }
+}
+
+// Convex shape vs convex shape (robot–robot or robot–primitive object). Apart: FCL's GJK
+// distance, exact. Overlapping: FCL collide() with one contact (dedicated box–box, sphere–box,
+// capsule routines, libccd MPR otherwise) gives the depth, normal and contact point. FCL 0.7's
+// EPA signed distance is not used: it aborts on an internal assertion for some overlapping
+// configurations of the Allegro links (seen in test_collision_hand).
+double CollisionEvaluator::convex_distance(const fcl::CollisionGeometryd* geometry_a,
+                                           const Eigen::Isometry3d& X_WA,
+                                           const fcl::CollisionGeometryd* geometry_b,
+                                           const Eigen::Isometry3d& X_WB, Eigen::Vector3d& p_WA,
+                                           Eigen::Vector3d& p_WB) {
+  const fcl::Transform3d tf_a = to_fcl(X_WA), tf_b = to_fcl(X_WB);
+  distance_request_.enable_signed_distance = false;
+  distance_result_.clear();
+  fcl::distance(geometry_a, tf_a, geometry_b, tf_b, distance_request_, distance_result_);
+  if (distance_result_.min_distance > 0.0) {
+    // Checked by test: for two native shapes FCL 0.7 returns both points in the world frame,
+    // the first on the first geometry.
+    p_WA = distance_result_.nearest_points[0];
+    p_WB = distance_result_.nearest_points[1];
+    return distance_result_.min_distance;
+  }
+  collision_result_.clear();
+  fcl::collide(geometry_a, tf_a, geometry_b, tf_b, collision_request_, collision_result_);
+  if (collision_result_.numContacts() == 0) {
+    // Touching within GJK's tolerance but not intersecting.
+    p_WA = distance_result_.nearest_points[0];
+    p_WB = distance_result_.nearest_points[1];
+    return 0.0;
+  }
+  const fcl::Contactd& contact = collision_result_.getContact(0);
+  // FCL's contact normal points from the first geometry to the second (checked by test): the
+  // deepest points are half the depth either side of the reported contact point.
+  const double depth = std::max(contact.penetration_depth, 0.0);
+  p_WA = contact.pos + 0.5 * depth * contact.normal;
+  p_WB = contact.pos - 0.5 * depth * contact.normal;
+  return -depth;
+}
+
+void CollisionEvaluator::sphere_object_distance(int shape, ShapeDistance& out) const {
+  const CollisionScene& scene = *scene_;
+  const double radius = scene.shapes()[static_cast<size_t>(shape)].shape->radius;
+  const Eigen::Vector3d p_WC = X_WG_[static_cast<size_t>(shape)].translation();
+  SdfResult sdf;
+  scene.object()->query(scene.X_OW() * p_WC, SdfQueryOptions{HessianMethod::kNone, nullptr}, sdf);
+  out.phi = sdf.distance - radius;
+  out.normal_W = scene.X_WO().linear() * sdf.gradient;
+  out.normal_defined = true;
+  out.p_WA = p_WC - radius * out.normal_W;
+  out.p_WB = scene.X_WO() * sdf.closest_point;
+  out.shape_a = shape;
+}
+
+void CollisionEvaluator::sampled_penetration(int shape, const std::vector<Eigen::Vector3d>& samples_G,
+                                             ShapeDistance& out) const {
+  const CollisionScene& scene = *scene_;
+  const ObjectModel& object = *scene.object();
+  const Eigen::Isometry3d X_OG = scene.X_OW() * X_WG_[static_cast<size_t>(shape)];
+  double deepest = kInfinity;
+  Eigen::Vector3d p_O_deepest = X_OG.translation();
+  for (const Eigen::Vector3d& p_G : samples_G) {
+    const Eigen::Vector3d p_O = X_OG * p_G;
+    const double s = object.signed_distance(p_O);
+    if (s < deepest) {
+      deepest = s;
+      p_O_deepest = p_O;
+    }
+  }
+  SdfResult sdf;
+  object.query(p_O_deepest, SdfQueryOptions{HessianMethod::kNone, nullptr}, sdf);
+  // The shape overlaps, so its value is at most zero even when every sample lies outside.
+  out.phi = std::min(sdf.distance, 0.0);
+  out.normal_W = scene.X_WO().linear() * sdf.gradient;
+  out.normal_defined = true;
+  out.p_WA = scene.X_WO() * p_O_deepest;
+  out.p_WB = out.p_WA - sdf.distance * out.normal_W;
+  out.shape_a = shape;
+}
+
+void CollisionEvaluator::cover_object_distance(int shape, double cutoff, ShapeDistance& out) {
+  const CollisionScene& scene = *scene_;
+  const ShapeCollisionData& data = scene.shapes()[static_cast<size_t>(shape)];
+  out.shape_a = shape;
+  const Eigen::Isometry3d X_OG = scene.X_OW() * X_WG_[static_cast<size_t>(shape)];
+  const double detail = scene.settings().cover_detail_distance;
+  const SphereCoverHit hit = query_sphere_cover(data.sphere_cover, X_OG, *scene.object(), cutoff,
+                                                detail > 0.0 ? detail : kInfinity);
+  sdf_queries_ += hit.sdf_queries;
+  if (hit.leaf < 0) return;  // nothing below the cutoff: φ stays +∞
+  // The deciding leaf sphere acts as the shape: φ = s(c) − r, ∇φ = ∇s(c)ᵀ J_c (a point on the
+  // sphere along the normal has the same projected Jacobian).
+  out.phi = hit.phi;
+  out.normal_W = scene.X_WO().linear() * hit.sdf.gradient;
+  out.normal_defined = true;
+  out.p_WA = scene.X_WO() * hit.center_O - hit.radius * out.normal_W;
+  out.p_WB = scene.X_WO() * hit.sdf.closest_point;
+}
+
+void CollisionEvaluator::shape_object_distance(int shape, double cutoff, ShapeDistance& out) {
+  const CollisionScene& scene = *scene_;
+  const ShapeCollisionData& data = scene.shapes()[static_cast<size_t>(shape)];
+  out.shape_a = shape;
+  if (data.shape->type == ShapeType::kSphere) {
+    sphere_object_distance(shape, out);
+    return;
+  }
+  if (scene.object_is_mesh()) {
+    cover_object_distance(shape, cutoff, out);
+    return;
+  }
+  const Eigen::Isometry3d& X_WG = X_WG_[static_cast<size_t>(shape)];
+  out.phi = convex_distance(data.shape->geometry.get(), X_WG, scene.object_geometry().get(),
+                            scene.X_WO(), out.p_WA, out.p_WB);
+  set_normal_from_witnesses(out);
+}
+
+void CollisionEvaluator::table_distance(int shape, ShapeDistance& out) const {
+  const ShapeCollisionData& data = scene_->shapes()[static_cast<size_t>(shape)];
+  out.p_WA = lowest_point_W(*data.shape, X_WG_[static_cast<size_t>(shape)]);
+  out.phi = out.p_WA.z();
+  out.p_WB = Eigen::Vector3d(out.p_WA.x(), out.p_WA.y(), 0.0);
+  out.normal_W = Eigen::Vector3d::UnitZ();
+  out.normal_defined = true;
+  out.shape_a = shape;
+}
+
+void CollisionEvaluator::evaluate(const KinematicsData& kin, Eigen::Ref<Eigen::VectorXd> g,
+                                  Eigen::MatrixXd* dg_dq) {
+  const CollisionScene& scene = *scene_;
+  const RobotModel& robot = scene.robot();
+  const int n = scene.num_constraints();
+  if (g.size() != n) {
+    throw InputError("collision evaluator: g has " + std::to_string(g.size()) +
+                     " entries, expected " + std::to_string(n));
+  }
+  if (dg_dq != nullptr) {
+    if (dg_dq->rows() != n || dg_dq->cols() != robot.nq()) dg_dq->resize(n, robot.nq());
+    dg_dq->setZero();
+  }
+  update_shape_poses(kin);
+  sdf_queries_ = 0;
+  const double activation = scene.settings().activation_distance;
+
+  for (int k = 0; k < n; ++k) {
+    const CollisionPair& pair = scene.pairs()[static_cast<size_t>(k)];
+    const auto [first_a, last_a] = scene.link_shape_range(pair.link_a);
+    ShapeDistance best;
+    // Object pairs take their spheres first: exact and cheap, they set the cutoff below which
+    // the link's other shapes must go to matter.
+    const int passes = pair.kind == PairKind::kObject ? 2 : 1;
+    for (int pass = 0; pass < passes; ++pass) {
+      for (int sa = first_a; sa < last_a; ++sa) {
+        const size_t ua = static_cast<size_t>(sa);
+        if (passes == 2 &&
+            (scene.shapes()[ua].shape->type == ShapeType::kSphere) != (pass == 0)) {
+          continue;
+        }
+        switch (pair.kind) {
+          case PairKind::kSelf: {
+            const auto [first_b, last_b] = scene.link_shape_range(pair.link_b);
+            for (int sb = first_b; sb < last_b; ++sb) {
+              const size_t ub = static_cast<size_t>(sb);
+              if (aabb_distance(aabb_lower_W_[ua], aabb_upper_W_[ua], aabb_lower_W_[ub],
+                                aabb_upper_W_[ub]) >= activation) {
+                continue;
+              }
+              ShapeDistance d;
+              d.phi = convex_distance(scene.shapes()[ua].shape->geometry.get(), X_WG_[ua],
+                                      scene.shapes()[ub].shape->geometry.get(), X_WG_[ub], d.p_WA,
+                                      d.p_WB);
+              d.shape_a = sa;
+              d.shape_b = sb;
+              set_normal_from_witnesses(d);
+              keep_minimum(best, d);
+            }
+            break;
+          }
+          case PairKind::kObject: {
+            if (aabb_distance(aabb_lower_W_[ua], aabb_upper_W_[ua], scene.object_aabb_lower_W(),
+                              scene.object_aabb_upper_W()) >= activation) {
+              continue;
+            }
+            ShapeDistance d;
+            // Shapes that cannot beat the pair's current minimum (or the cut-off) are skipped.
+            shape_object_distance(sa, std::min(best.phi, activation), d);
+            keep_minimum(best, d);
+            break;
+          }
+          case PairKind::kTable: {
+            if (aabb_lower_W_[ua].z() >= activation) continue;
+            ShapeDistance d;
+            table_distance(sa, d);
+            keep_minimum(best, d);
+            break;
+          }
+        }
+      }
+    }
+
+    PairWitness& witness = witnesses_[static_cast<size_t>(k)];
+    witness.active = best.phi < activation;
+    if (!witness.active) {
+      // Culled or far: the constant value min(φ, activation) − d is exact.
+      witness.distance = activation;
+      witness.shape_a = best.shape_a;
+      witness.shape_b = best.shape_b;
+      g[k] = activation - pair.required_distance;
+      continue;
+    }
+    if (best.normal_defined) {
+      last_normal_W_[static_cast<size_t>(k)] = best.normal_W;
+    } else {
+      best.normal_W = last_normal_W_[static_cast<size_t>(k)];
+    }
+    witness.distance = best.phi;
+    witness.p_WA = best.p_WA;
+    witness.p_WB = best.p_WB;
+    witness.normal_W = best.normal_W;
+    witness.shape_a = best.shape_a;
+    witness.shape_b = best.shape_b;
+    g[k] = best.phi - pair.required_distance;
+
+    if (dg_dq == nullptr) continue;
+    // ∇φ = n̂ᵀ (J_a − J_b), witness points fixed on their links.
+    const Eigen::Isometry3d X_WLa = kin.X_WL(pair.link_a);
+    point_jacobian(robot, kin, pair.link_a, X_WLa.inverse(Eigen::Isometry) * best.p_WA, J_a_);
+    if (pair.kind == PairKind::kSelf) {
+      const Eigen::Isometry3d X_WLb = kin.X_WL(pair.link_b);
+      point_jacobian(robot, kin, pair.link_b, X_WLb.inverse(Eigen::Isometry) * best.p_WB, J_b_);
+      dg_dq->row(k).noalias() = best.normal_W.transpose() * (J_a_ - J_b_);
+    } else {
+      dg_dq->row(k).noalias() = best.normal_W.transpose() * J_a_;
+    }
+  }
+}
+
+void CollisionEvaluator::exact_signed_distances(const KinematicsData& kin,
+                                                Eigen::Ref<Eigen::VectorXd> phi) {
+  const CollisionScene& scene = *scene_;
+  const int n = scene.num_constraints();
+  require(phi.size() == n, "collision evaluator: phi has " + std::to_string(phi.size()) +
+                               " entries, expected " + std::to_string(n));
+  update_shape_poses(kin);
+  for (int k = 0; k < n; ++k) {
+    const CollisionPair& pair = scene.pairs()[static_cast<size_t>(k)];
+    const auto [first_a, last_a] = scene.link_shape_range(pair.link_a);
+    double value = kInfinity;
+    for (int sa = first_a; sa < last_a; ++sa) {
+      const size_t ua = static_cast<size_t>(sa);
+      const ShapeCollisionData& data = scene.shapes()[ua];
+      ShapeDistance d;
+      switch (pair.kind) {
+        case PairKind::kSelf: {
+          const auto [first_b, last_b] = scene.link_shape_range(pair.link_b);
+          for (int sb = first_b; sb < last_b; ++sb) {
+            const size_t ub = static_cast<size_t>(sb);
+            Eigen::Vector3d a, b;
+            value = std::min(value, convex_distance(data.shape->geometry.get(), X_WG_[ua],
+                                                    scene.shapes()[ub].shape->geometry.get(),
+                                                    X_WG_[ub], a, b));
+          }
+          break;
+        }
+        case PairKind::kTable:
+          table_distance(sa, d);
+          value = std::min(value, d.phi);
+          break;
+        case PairKind::kObject: {
+          if (data.shape->type == ShapeType::kSphere) {
+            sphere_object_distance(sa, d);
+            value = std::min(value, d.phi);
+            break;
+          }
+          if (!scene.object_is_mesh()) {
+            Eigen::Vector3d a, b;
+            value = std::min(value, convex_distance(data.shape->geometry.get(), X_WG_[ua],
+                                                    scene.object_geometry().get(), scene.X_WO(),
+                                                    a, b));
+            break;
+          }
+          // Mesh object: collide() on the full mesh decides overlap; apart, the BVH distance
+          // is exact (with the inside test for a shape that touches no triangle).
+          fcl::CollisionRequestd request(1000, true);
+          fcl::CollisionResultd result;
+          fcl::collide(scene.object_geometry().get(), to_fcl(scene.X_WO()),
+                       data.shape->geometry.get(), to_fcl(X_WG_[ua]), request, result);
+          const std::vector<Eigen::Vector3d> samples =
+              sample_shape_surface(*data.shape, kExactSampleSpacing, kExactMaxSampleDivisions);
+          if (result.isCollision()) {
+            double depth = 0.0;
+            for (size_t c = 0; c < result.numContacts(); ++c) {
+              depth = std::max(depth, result.getContact(c).penetration_depth);
+            }
+            sampled_penetration(sa, samples, d);
+            value = std::min(value, std::min({d.phi, -depth, kTouchingOverlap}));
+            break;
+          }
+          fcl::DistanceRequestd distance_request(true, false, 0.0, 0.0, 1e-8, fcl::GST_LIBCCD);
+          fcl::DistanceResultd distance_result;
+          fcl::distance(scene.object_geometry().get(), to_fcl(scene.X_WO()),
+                        data.shape->geometry.get(), to_fcl(X_WG_[ua]), distance_request,
+                        distance_result);
+          const bool inside = scene.object()->signed_distance(
+                                  scene.X_OW() * (X_WG_[ua] * data.aabb_center_G)) < 0.0;
+          if (inside) {
+            sampled_penetration(sa, samples, d);
+            value = std::min(value, std::min(d.phi, kTouchingOverlap));
+          } else {
+            value = std::min(value, distance_result.min_distance);
+          }
+          break;
+        }
+      }
+    }
+    phi[k] = value;
+  }
+}
+
+}  // namespace frogger

@@ -1,0 +1,119 @@
+#include "collision/collision_scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <string>
+
+#include "collision/object_geometry.hpp"
+#include "collision/shape_sampling.hpp"
+#include "common/error.hpp"
+
+namespace frogger {
+namespace {
+
+// Surface sampling of the penetration estimate (see shape_sampling.hpp): 4 mm keeps the
+// sagitta of a 3 cm-radius object between samples under 0.1 mm; 6 divisions bound the cost of
+// large arm links, which never touch the object in a grasp.
+constexpr double kSampleSpacing = 4e-3;
+constexpr int kMaxSampleDivisions = 6;
+
+void validate(const CollisionSettings& s) {
+  const auto finite = [](double v) { return std::isfinite(v); };
+  require(finite(s.d_min) && s.d_min >= 0.0,
+          "collision settings: d_min must be finite and >= 0, got " + std::to_string(s.d_min));
+  require(finite(s.d_pen) && s.d_pen >= 0.0,
+          "collision settings: d_pen must be finite and >= 0, got " + std::to_string(s.d_pen));
+  require(finite(s.cover_detail_distance) && s.cover_detail_distance >= 0.0,
+          "collision settings: cover_detail_distance must be finite and >= 0, got " +
+              std::to_string(s.cover_detail_distance));
+  require(finite(s.activation_distance) && s.activation_distance > s.d_min,
+          "collision settings: activation_distance must be finite and > d_min, got " +
+              std::to_string(s.activation_distance));
+}
+
+}  // namespace
+
+CollisionScene::CollisionScene(RobotModelPtr robot, std::shared_ptr<const ObjectModel> object,
+                               const Eigen::Isometry3d& X_WO, const CollisionSettings& settings)
+    : robot_(std::move(robot)), object_(std::move(object)), X_WO_(X_WO), settings_(settings) {
+  require(robot_ != nullptr, "collision scene: robot model is null");
+  validate(settings_);
+  require(X_WO_.matrix().allFinite(), "collision scene: object pose X_WO is not finite");
+  const Eigen::Matrix3d R = X_WO_.linear();
+  require((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-6 &&
+              R.determinant() > 0.0,
+          "collision scene: object pose X_WO is not a rigid transform");
+  X_OW_ = X_WO_.inverse(Eigen::Isometry);
+
+  // Shapes grouped by link.
+  const std::vector<Link>& links = robot_->links();
+  link_shape_ranges_.resize(links.size());
+  for (size_t l = 0; l < links.size(); ++l) {
+    const int first = static_cast<int>(shapes_.size());
+    for (const CollisionShape& shape : links[l].collision_shapes) {
+      ShapeCollisionData data;
+      data.link = static_cast<int>(l);
+      data.shape = &shape;
+      const fcl::AABBd& box = shape.geometry->aabb_local;
+      data.aabb_center_G = 0.5 * (box.min_ + box.max_);
+      data.aabb_half_extents_G = 0.5 * (box.max_ - box.min_);
+      data.surface_samples_G = sample_shape_surface(shape, kSampleSpacing, kMaxSampleDivisions);
+      shapes_.push_back(std::move(data));
+    }
+    link_shape_ranges_[l] = {first, static_cast<int>(shapes_.size())};
+  }
+  const auto has_geometry = [&](int l) {
+    const auto [first, last] = link_shape_ranges_[static_cast<size_t>(l)];
+    return last > first;
+  };
+
+  for (const auto& [a, b] : robot_->collision_pairs()) {
+    pairs_.push_back({PairKind::kSelf, a, b, settings_.d_min});
+  }
+
+  if (object_) {
+    std::set<int> fingertip_links;
+    for (const Fingertip& f : robot_->fingertips()) fingertip_links.insert(f.link);
+    for (int l = 0; l < static_cast<int>(links.size()); ++l) {
+      if (!has_geometry(l)) continue;
+      const double required = fingertip_links.contains(l) ? -settings_.d_pen : settings_.d_min;
+      pairs_.push_back({PairKind::kObject, l, -1, required});
+    }
+    object_geometry_ = make_object_geometry(*object_);
+    object_is_mesh_ = object_->primitive() == nullptr;
+    if (object_is_mesh_) {
+      for (ShapeCollisionData& data : shapes_) {
+        if (data.shape->type == ShapeType::kSphere) continue;  // queried exactly
+        data.sphere_cover = build_sphere_cover(*data.shape, SphereCoverSettings{});
+        max_cover_bulge_ = std::max(max_cover_bulge_, data.sphere_cover.bulge);
+      }
+    }
+    // World AABB of the object's O-frame box; primitives use their exact extents (their
+    // tessellation may lie inside the true surface), so the broadphase stays conservative.
+    const AxisAlignedBox& box_O = object_->bounding_box();
+    Eigen::Vector3d center_O = 0.5 * (box_O.lower + box_O.upper);
+    Eigen::Vector3d half_O = 0.5 * (box_O.upper - box_O.lower);
+    if (const Primitive* primitive = object_->primitive()) {
+      center_O.setZero();
+      half_O = primitive_half_extents(*primitive);
+    }
+    const Eigen::Vector3d center_W = X_WO_ * center_O;
+    const Eigen::Vector3d half_W = R.cwiseAbs() * half_O;
+    object_aabb_lower_W_ = center_W - half_W;
+    object_aabb_upper_W_ = center_W + half_W;
+  }
+
+  if (settings_.table) {
+    const bool fixed_base = !robot_->has_floating_base();
+    const int root_body = links.empty() ? -1 : links.front().rigid_body;
+    for (int l = 0; l < static_cast<int>(links.size()); ++l) {
+      if (!has_geometry(l)) continue;
+      // A fixed base's root body stands on the table.
+      if (fixed_base && links[static_cast<size_t>(l)].rigid_body == root_body) continue;
+      pairs_.push_back({PairKind::kTable, l, -1, settings_.d_min});
+    }
+  }
+}
+
+}  // namespace frogger

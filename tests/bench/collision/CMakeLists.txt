@@ -1,0 +1,3 @@
+add_executable(bench_collision bench_collision.cpp)
+target_link_libraries(bench_collision PRIVATE frogger_collision benchmark::benchmark frogger_warnings)
+target_compile_definitions(bench_collision PRIVATE FROGGER_SHARED_DIR="${FROGGER_SHARED_DIR}")

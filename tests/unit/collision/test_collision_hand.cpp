@@ -1,0 +1,195 @@
+// The Allegro hand around sphere, box and mesh objects: gradients of g against central finite
+// differences, and the exact signed distances against a brute-force oracle (dense samples on
+// the link shapes against the object SDF).
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "collision/collision_evaluator.hpp"
+#include "collision/collision_scene.hpp"
+#include "collision/shape_sampling.hpp"
+#include "collision_test_support.hpp"
+#include "object/builtin_objects.hpp"
+#include "robot/builtin_robots.hpp"
+#include "robot/kinematics.hpp"
+
+namespace frogger {
+namespace {
+
+struct ObjectCase {
+  std::string name;
+  std::shared_ptr<const ObjectModel> object;
+};
+
+std::vector<ObjectCase> objects() {
+  return {{"analytic_sphere", load_builtin_object("analytic_sphere")},
+          {"analytic_box", load_builtin_object("analytic_box")},
+          {"mesh_cylinder", load_builtin_object("cylinder")}};
+}
+
+class HandCollision : public ::testing::TestWithParam<int> {};
+
+TEST_P(HandCollision, GradientsMatchCentralDifferences) {
+  const ObjectCase c = objects()[static_cast<size_t>(GetParam())];
+  const RobotModelPtr robot = load_builtin_robot("allegro_rh");
+  auto scene = std::make_shared<CollisionScene>(robot, c.object, Eigen::Isometry3d::Identity(),
+                                                CollisionSettings{});
+  CollisionEvaluator evaluator(scene);
+  KinematicsData kin(*robot);
+  std::mt19937 rng(7 + static_cast<unsigned>(GetParam()));
+  std::uniform_real_distribution<double> offset(-0.004, 0.008);
+  const double h = 1e-5;
+  int compared = 0, candidates = 0, self_compared = 0;
+  for (int trial = 0; trial < 8; ++trial) {
+    const Eigen::VectorXd q = test::configuration_near_object(*robot, *c.object, kin, rng,
+                                                              trial % 4, offset(rng));
+    Eigen::MatrixXd dg;
+    const Eigen::VectorXd g0 = test::constraint_values(evaluator, kin, q, &dg);
+    const std::vector<PairWitness> witnesses = evaluator.witnesses();
+    Eigen::MatrixXd g_plus(g0.size(), robot->nq()), g_minus(g0.size(), robot->nq());
+    for (int j = 0; j < robot->nq(); ++j) {
+      Eigen::VectorXd qp = q, qm = q;
+      qp[j] += h;
+      qm[j] -= h;
+      g_plus.col(j) = test::constraint_values(evaluator, kin, qp);
+      g_minus.col(j) = test::constraint_values(evaluator, kin, qm);
+    }
+    for (int k = 0; k < g0.size(); ++k) {
+      if (!witnesses[static_cast<size_t>(k)].active) {
+        EXPECT_EQ(dg.row(k).norm(), 0.0);
+        continue;
+      }
+      for (int j = 0; j < robot->nq(); ++j) {
+        ++candidates;
+        const double forward = (g_plus(k, j) - g0[k]) / h;
+        const double backward = (g0[k] - g_minus(k, j)) / h;
+        // A switch of the witness feature (or of the deciding shape) makes a kink.
+        if (std::abs(forward - backward) > 1e-3 * std::max(1.0, std::abs(forward))) continue;
+        ++compared;
+        if (scene->pairs()[static_cast<size_t>(k)].kind == PairKind::kSelf) ++self_compared;
+        const double central = 0.5 * (forward + backward);
+        // Apart, the value is an exact distance and its gradient exact. Overlapping, the value
+        // is FCL collide()'s depth (MPR / dedicated routines) or the sampled SDF estimate,
+        // whose normals are accurate to ~2e-3 only: a push-out direction, checked loosely.
+        const double phi = witnesses[static_cast<size_t>(k)].distance;
+        const bool overlapping = phi < 0.0;
+        // Deep overlaps (beyond what a refinement ever starts from) only need a push-out.
+        if (phi < -0.01) continue;
+        const double tolerance = (overlapping ? 3e-2 : 1e-3) * std::max(1.0, std::abs(central));
+        EXPECT_NEAR(dg(k, j), central, tolerance)
+            << c.name << " trial " << trial << " pair " << k << " ("
+            << to_string(scene->pairs()[static_cast<size_t>(k)].kind) << ") coordinate " << j
+            << " phi " << witnesses[static_cast<size_t>(k)].distance;
+      }
+    }
+  }
+  // The comparisons must not be vacuous.
+  EXPECT_GT(compared, candidates / 2) << c.name;
+  EXPECT_GT(compared, 100) << c.name;
+  RecordProperty("compared", compared);
+  std::printf("%s: %d of %d gradient entries compared (%d self)\n", c.name.c_str(), compared,
+              candidates, self_compared);
+}
+
+TEST_P(HandCollision, ExactSignedDistancesAgreeWithBruteForce) {
+  const ObjectCase c = objects()[static_cast<size_t>(GetParam())];
+  const RobotModelPtr robot = load_builtin_robot("allegro_rh");
+  auto scene = std::make_shared<CollisionScene>(robot, c.object, Eigen::Isometry3d::Identity(),
+                                                CollisionSettings{});
+  CollisionEvaluator evaluator(scene);
+  KinematicsData kin(*robot);
+  std::mt19937 rng(101 + static_cast<unsigned>(GetParam()));
+  std::uniform_real_distribution<double> offset(-0.006, 0.01);
+  constexpr double kSpacing = 1e-3;
+  // Samples ≤ ~1 mm apart: the sampled minimum exceeds the true one by at most about that.
+  constexpr double kSamplingError = 1.5e-3;
+  std::vector<std::vector<Eigen::Vector3d>> samples;
+  for (const ShapeCollisionData& s : scene->shapes()) {
+    samples.push_back(sample_shape_surface(*s.shape, kSpacing, 60));
+  }
+  int overlaps = 0, separated = 0;
+  for (int trial = 0; trial < 10; ++trial) {
+    const Eigen::VectorXd q = test::configuration_near_object(*robot, *c.object, kin, rng,
+                                                              trial % 4, offset(rng));
+    forward_kinematics(*robot, kin, q);
+    Eigen::VectorXd phi(scene->num_constraints());
+    evaluator.exact_signed_distances(kin, phi);
+    for (int k = 0; k < scene->num_constraints(); ++k) {
+      const CollisionPair& pair = scene->pairs()[static_cast<size_t>(k)];
+      if (pair.kind != PairKind::kObject) continue;
+      const auto [first, last] = scene->link_shape_range(pair.link_a);
+      double brute = std::numeric_limits<double>::infinity();
+      const Eigen::Isometry3d X_WL = kin.X_WL(pair.link_a);
+      for (int s = first; s < last; ++s) {
+        const Eigen::Isometry3d X_WG = X_WL * scene->shapes()[static_cast<size_t>(s)].shape->X_LG;
+        for (const Eigen::Vector3d& p_G : samples[static_cast<size_t>(s)]) {
+          brute = std::min(brute, c.object->signed_distance(X_WG * p_G));
+        }
+      }
+      const std::string where = c.name + " trial " + std::to_string(trial) + " link " +
+                                robot->link(pair.link_a).name;
+      if (brute > kSamplingError) {
+        ++separated;
+        // Apart: exact, so at most the sampled minimum and within the sampling error of it.
+        EXPECT_LE(phi[k], brute + 1e-6) << where;
+        EXPECT_GE(phi[k], brute - kSamplingError) << where;
+      } else if (brute < -kSamplingError) {
+        ++overlaps;
+        EXPECT_LT(phi[k], 0.0) << where;  // a sample is inside: they intersect
+      }
+      if (phi[k] < -kSamplingError) {
+        EXPECT_LT(brute, 0.0) << where;
+      }
+    }
+  }
+  EXPECT_GT(overlaps, 0) << c.name;
+  EXPECT_GT(separated, 0) << c.name;
+}
+
+TEST_P(HandCollision, EvaluateAgreesWithTheExactCheckWhereItIsExact) {
+  const ObjectCase c = objects()[static_cast<size_t>(GetParam())];
+  const RobotModelPtr robot = load_builtin_robot("allegro_rh");
+  const CollisionSettings settings;
+  auto scene = std::make_shared<CollisionScene>(robot, c.object, Eigen::Isometry3d::Identity(),
+                                                settings);
+  CollisionEvaluator evaluator(scene);
+  KinematicsData kin(*robot);
+  std::mt19937 rng(55 + static_cast<unsigned>(GetParam()));
+  std::uniform_real_distribution<double> offset(-0.004, 0.01);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Eigen::VectorXd q = test::configuration_near_object(*robot, *c.object, kin, rng,
+                                                              trial % 4, offset(rng));
+    const Eigen::VectorXd g = test::constraint_values(evaluator, kin, q);
+    Eigen::VectorXd phi(scene->num_constraints());
+    evaluator.exact_signed_distances(kin, phi);
+    for (int k = 0; k < scene->num_constraints(); ++k) {
+      const CollisionPair& pair = scene->pairs()[static_cast<size_t>(k)];
+      const double expected = std::min(phi[k], settings.activation_distance) - pair.required_distance;
+      const bool mesh_object = scene->object_is_mesh() && pair.kind == PairKind::kObject;
+      if (mesh_object && phi[k] <= 0.0) {
+        EXPECT_LE(g[k], -pair.required_distance + 1e-12);  // reported as overlapping
+      } else if (mesh_object) {
+        // Sphere covers (test_sphere_cover): never above the exact value, within the bulge of
+        // it while closer than cover_detail_distance.
+        EXPECT_LE(g[k], expected + 1e-9) << c.name << " trial " << trial << " pair " << k;
+        if (phi[k] < settings.cover_detail_distance) {
+          EXPECT_GE(g[k], expected - scene->max_cover_bulge() - 1e-9) << c.name << " pair " << k;
+        }
+      } else {
+        EXPECT_NEAR(g[k], expected, 1e-6) << c.name << " trial " << trial << " pair " << k;
+      }
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Objects, HandCollision, ::testing::Values(0, 1, 2),
+                         [](const ::testing::TestParamInfo<int>& param_info) {
+                           return objects()[static_cast<size_t>(param_info.param)].name;
+                         });
+
+}  // namespace
+}  // namespace frogger
