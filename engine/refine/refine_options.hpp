@@ -1,0 +1,79 @@
+#pragma once
+// RefineOptions: every knob of one grasp refinement (method.md §6) and of the trial loop that
+// resamples initial guesses (§6, last paragraph), with the authors' defaults. Lengths in metres,
+// times in seconds, angles in radians. validate_refine_options() is the API-boundary check.
+
+#include <cstdint>
+#include <limits>
+
+#include "collision/collision_settings.hpp"
+#include "object/sdf_query.hpp"
+
+namespace frogger {
+
+enum class RefineMethod : std::uint8_t {
+  /// FRoGGeR: maximize the min-weight metric l* subject to m·l* ≥ l̄.
+  kFrogger,
+  /// Wu et al. (CoRL 2022) baseline: no objective, force closure as the equality h_fc(q) = 0.
+  kWu,
+};
+
+/// "frogger" or "wu".
+const char* to_string(RefineMethod method);
+
+/// Tolerances of the final, independent feasibility check at q* (not of the solver's steps).
+struct RefineTolerances {
+  double joint_limits = 1e-2;   ///< rad or m outside [q_lower, q_upper]
+  double surface = 5e-4;        ///< |s(p_i)| of each fingertip contact point (m)
+  double collision = 1e-3;      ///< d_k − φ_k (m)
+  double min_weight = 1e-5;     ///< l̄ − m·l* (dimensionless), FRoGGeR only
+  double force_closure = 1e-5;  ///< h_fc (Wu only)
+  double coupling = 1e-6;       ///< |A q + b| per row (rad or m)
+};
+
+struct RefineOptions {
+  RefineMethod method = RefineMethod::kFrogger;
+
+  // Grasp model.
+  double friction_coefficient = 0.7;       ///< μ > 0
+  int pyramid_sides = 4;                   ///< ns ≥ 3
+  double min_normalized_min_weight = 0.3;  ///< l̄ in (0, 1]: required m·l* (FRoGGeR)
+
+  // Collision constraints φ_k ≥ d_k.
+  double min_distance = 1e-3;           ///< d_min ≥ 0 for every pair but fingertip–object (m)
+  double fingertip_penetration = 3e-3;  ///< d_pen in [0, 0.01]: fingertip link may sink (m)
+  double activation_distance = 0.03;    ///< pairs farther apart are inactive (m), > d_min
+  /// The plane z = 0 of the world is an obstacle (arm on a table; see table_object_pose()).
+  bool table = false;
+
+  RefineTolerances tolerances;
+
+  // NLopt LD_SLSQP stopping criteria.
+  double xtol_rel = 1e-6;
+  double xtol_abs = 1e-6;
+  int max_evaluations = 1000;
+  /// Wall-clock limit of one SLSQP solve (s), +∞ for none. Binding limits make results depend
+  /// on machine speed; max_evaluations alone is deterministic.
+  double solve_time_limit_s = std::numeric_limits<double>::infinity();
+
+  // Trial loop (generate()).
+  /// A trial resamples initial guesses until a feasible grasp or this much wall-clock time (s).
+  double trial_time_limit_s = 60.0;
+  /// At most this many solves per trial; 0 = unlimited (only the time limit stops a trial).
+  int max_solves_per_trial = 0;
+
+  /// How the SDF Hessian (∂n/∂p in the metric's gradient) is computed on mesh objects; kPaper
+  /// draws random directions from a generator seeded per solve (see RefineSolveInput::seed).
+  HessianMethod hessian_method = HessianMethod::kSmooth;
+  /// Seed of a request: trial i of generate_trials() uses candidate_seed(seed, i).
+  std::uint64_t seed = 0;
+};
+
+/// Throws InputError naming the field ("RefineOptions.friction_coefficient", ...) and the
+/// reason unless every option is in range and finite where it must be.
+void validate_refine_options(const RefineOptions& options);
+
+/// The collision settings implied by the options (d_min, d_pen, activation, table).
+CollisionSettings collision_settings(const RefineOptions& options);
+
+}  // namespace frogger

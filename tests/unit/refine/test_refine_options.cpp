@@ -1,0 +1,125 @@
+// Bad options and bad initial guesses are rejected with an InputError naming the field.
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "common/error.hpp"
+#include "refine/refiner.hpp"
+#include "refine_test_support.hpp"
+
+namespace frogger {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string rejection(const RefineOptions& options) {
+  try {
+    validate_refine_options(options);
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+TEST(RefineOptions, DefaultsAreValid) { EXPECT_NO_THROW(validate_refine_options(RefineOptions{})); }
+
+TEST(RefineOptions, RejectsNonPositiveFriction) {
+  for (double mu : {0.0, -0.5, std::numeric_limits<double>::quiet_NaN()}) {
+    RefineOptions options;
+    options.friction_coefficient = mu;
+    EXPECT_THAT(rejection(options), HasSubstr("friction_coefficient")) << "mu = " << mu;
+  }
+}
+
+TEST(RefineOptions, RejectsPyramidWithFewerThanThreeSides) {
+  RefineOptions options;
+  options.pyramid_sides = 2;
+  EXPECT_THAT(rejection(options), HasSubstr("pyramid_sides"));
+}
+
+TEST(RefineOptions, RejectsOtherOutOfRangeFields) {
+  RefineOptions options;
+  options.min_normalized_min_weight = 1.5;
+  EXPECT_THAT(rejection(options), HasSubstr("min_normalized_min_weight"));
+  options = {};
+  options.fingertip_penetration = -1e-3;
+  EXPECT_THAT(rejection(options), HasSubstr("fingertip_penetration"));
+  options = {};
+  options.activation_distance = options.min_distance;
+  EXPECT_THAT(rejection(options), HasSubstr("activation_distance"));
+  options = {};
+  options.max_evaluations = 0;
+  EXPECT_THAT(rejection(options), HasSubstr("max_evaluations"));
+  options = {};
+  options.trial_time_limit_s = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THAT(rejection(options), HasSubstr("trial_time_limit_s"));
+  options = {};
+  options.tolerances.surface = 0.0;
+  EXPECT_THAT(rejection(options), HasSubstr("tolerances.surface"));
+}
+
+TEST(RefineOptions, SceneCreationValidatesOptions) {
+  RefineOptions options;
+  options.pyramid_sides = 1;
+  try {
+    test::make_scene("allegro_rh", "analytic_sphere", options);
+    FAIL() << "expected InputError";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("pyramid_sides"));
+  }
+}
+
+class RefineInputTest : public ::testing::Test {
+ protected:
+  RefineScenePtr scene_ = test::make_scene("allegro_rh", "analytic_sphere");
+};
+
+TEST_F(RefineInputTest, RejectsNanInInitialGuess) {
+  RefineWorkspace workspace(scene_);
+  Eigen::VectorXd q0 = scene_->robot().nominal_q();
+  q0[7] = std::numeric_limits<double>::quiet_NaN();
+  try {
+    refine(workspace, q0);
+    FAIL() << "expected InputError";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("q0[7]"));
+    EXPECT_THAT(error.what(), HasSubstr("not finite"));
+  }
+}
+
+TEST_F(RefineInputTest, RejectsInitialGuessOfWrongLength) {
+  RefineWorkspace workspace(scene_);
+  const Eigen::VectorXd q0 = Eigen::VectorXd::Zero(scene_->nq() - 1);
+  try {
+    refine(workspace, q0);
+    FAIL() << "expected InputError";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("q0 has size 21"));
+    EXPECT_THAT(error.what(), HasSubstr("nq = 22"));
+  }
+}
+
+TEST_F(RefineInputTest, RejectsTableSceneWithObjectBelowTheTable) {
+  RefineOptions options;
+  options.table = true;
+  const auto object = load_builtin_object("analytic_box");
+  EXPECT_THROW(RefineScene::create(test::robot_named("fr3_allegro_rh"), object,
+                                   Eigen::Isometry3d::Identity(), options),
+               InputError);
+  EXPECT_NO_THROW(RefineScene::create(test::robot_named("fr3_allegro_rh"), object,
+                                      table_object_pose(*object), options));
+}
+
+TEST(CandidateSeed, DependsOnSeedAndIndex) {
+  EXPECT_EQ(candidate_seed(7, 3), candidate_seed(7, 3));
+  EXPECT_NE(candidate_seed(7, 3), candidate_seed(7, 4));
+  EXPECT_NE(candidate_seed(7, 3), candidate_seed(8, 3));
+  EXPECT_NE(candidate_seed(0, 1), candidate_seed(1, 0));
+}
+
+}  // namespace
+}  // namespace frogger
