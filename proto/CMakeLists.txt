@@ -26,9 +26,14 @@ add_custom_command(
 
 add_library(frogger_proto STATIC ${frogger_proto_sources})
 # Generated code is not ours to lint: SYSTEM keeps its warnings out of -Werror builds.
-target_include_directories(frogger_proto SYSTEM PUBLIC ${frogger_proto_out})
+target_include_directories(frogger_proto SYSTEM PUBLIC $<BUILD_INTERFACE:${frogger_proto_out}>
+                                                        $<INSTALL_INTERFACE:include>)
 target_link_libraries(frogger_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
 set_target_properties(frogger_proto PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The generated headers ship with the C++ client package (client/lib exports the target).
+install(FILES ${frogger_proto_out}/frogger/v1/frogger.pb.h ${frogger_proto_out}/frogger/v1/frogger.grpc.pb.h
+        DESTINATION include/frogger/v1 COMPONENT frogger_client)
 
 # The .proto itself ships with the package, for clients in other languages.
 install(FILES ${frogger_proto_file} DESTINATION share/frogger/proto/frogger/v1)

@@ -1,6 +1,7 @@
 # The gRPC grasp server.
-#   frogger_server_core: everything but main() — config, registry, worker pool, service, metrics
-#                        (tests start it in-process with their own CandidateSolver);
+#   frogger_server_core: everything but main() — config, registry, worker pool, service, metrics,
+#                        the engine-backed solver (tests start it in-process, also with their
+#                        own CandidateSolver);
 #   frogger-server:      the executable.
 find_package(gRPC CONFIG REQUIRED)
 find_package(OpenSSL REQUIRED)
@@ -13,19 +14,23 @@ add_library(frogger_server_core STATIC
   bearer_auth.cpp
   candidate_solver.cpp
   content_hash.cpp
+  engine_candidate_solver.cpp
+  engine_result_conversion.cpp
   grasp_server.cpp
   grasp_service.cpp
   metrics_endpoint.cpp
   model_registry.cpp
   proto_conversions.cpp
   refine_settings.cpp
+  scene_cache.cpp
+  scene_pool.cpp
   server_config.cpp
   server_metrics.cpp
   worker_pool.cpp)
 target_include_directories(frogger_server_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(frogger_server_core SYSTEM PRIVATE ${FROGGER_HTTPLIB_INCLUDE_DIR})
 target_link_libraries(frogger_server_core
-  PUBLIC frogger_proto frogger_robot frogger_object frogger_common gRPC::grpc++ spdlog::spdlog
+  PUBLIC frogger_proto frogger_refine frogger_robot frogger_object frogger_common gRPC::grpc++ spdlog::spdlog
          Threads::Threads
   PRIVATE frogger_warnings gRPC::grpc++_reflection OpenSSL::Crypto CLI11::CLI11 ${FROGGER_HTTPLIB_LIBRARY}
           nlohmann_json::nlohmann_json)

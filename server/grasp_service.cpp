@@ -517,7 +517,8 @@ grpc::Status GraspService::Generate(grpc::ServerContext* context,
     };
     submit_trials();
     while (in_flight > 0) {
-      if (context->IsCancelled()) stop->request_stop();
+      // Running trials poll the stop flag, not the clock: raise it at the time limit too.
+      if (context->IsCancelled() || Clock::now() >= stop->deadline()) stop->request_stop();
       std::optional<SolveOutcome> outcome = outcomes->pop_for(kPollInterval);
       if (!outcome) continue;
       --in_flight;

@@ -6,12 +6,14 @@
 #include <csignal>
 #include <cstdlib>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <string>
 #include <variant>
 
 #include <pthread.h>
 
+#include "engine_candidate_solver.hpp"
 #include "grasp_server.hpp"
 #include "server_config.hpp"
 
@@ -35,7 +37,7 @@ int main(int argc, char** argv) {
   sigaddset(&stop_signals, SIGINT);
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
 
-  GraspServer server(config);
+  GraspServer server(config, std::make_shared<EngineCandidateSolver>());
   try {
     server.start();
   } catch (const std::exception& error) {

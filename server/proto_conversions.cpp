@@ -1,5 +1,6 @@
 #include "proto_conversions.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -162,6 +163,11 @@ RefineSettings to_refine_settings(const v1::RefineOptions& options, const std::s
   if (options.has_trial_time_limit()) {
     s.trial_time_limit_s = positive(options.trial_time_limit(), field + ".trial_time_limit");
   }
+  if (options.has_max_solves_per_trial()) {
+    s.max_solves_per_trial = static_cast<int>(std::min<std::uint32_t>(
+        options.max_solves_per_trial(), 1'000'000));
+  }
+  s.table = options.table();
   s.seed = options.seed();
   return s;
 }

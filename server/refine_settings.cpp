@@ -1,5 +1,7 @@
 #include "refine_settings.hpp"
 
+#include "refine/trial_loop.hpp"
+
 namespace frogger::server {
 
 const char* to_string(RefineMethod method) {
@@ -11,11 +13,7 @@ const char* to_string(RefineMethod method) {
 }
 
 std::uint64_t candidate_seed(std::uint64_t request_seed, std::uint64_t index) {
-  // SplitMix64 finaliser over a golden-ratio-spaced sequence: distinct, well-mixed streams.
-  std::uint64_t z = request_seed + (index + 1) * 0x9E3779B97F4A7C15ULL;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
+  return frogger::candidate_seed(request_seed, index);
 }
 
 }  // namespace frogger::server

@@ -39,12 +39,15 @@ struct RefineSettings {
   int max_evaluations = 1000;
   std::optional<double> solve_time_limit_s;  ///< per SLSQP solve; none: only max_evaluations
   double trial_time_limit_s = 60.0;          ///< per Generate trial
+  int max_solves_per_trial = 0;              ///< per Generate trial; 0: only the time limit
+  bool table = false;                        ///< the world plane z = 0 is an obstacle
   std::uint64_t seed = 0;
   HessianMethod hessian_method = HessianMethod::kSmooth;
 };
 
-/// The seed of candidate `index` of a request seeded with `request_seed`: a SplitMix64 mix of
-/// both, so that results depend on (seed, index) only, never on batching or thread count.
+/// The seed of candidate `index` of a request seeded with `request_seed`: the engine's
+/// frogger::candidate_seed (trial_loop.hpp), so that a server result equals the in-process
+/// engine's on the same (seed, index), whatever the batching or thread count.
 std::uint64_t candidate_seed(std::uint64_t request_seed, std::uint64_t index);
 
 }  // namespace frogger::server

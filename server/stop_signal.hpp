@@ -25,6 +25,10 @@ class StopSignal {
 
   Clock::time_point deadline() const { return deadline_; }
 
+  /// The explicit stop flag alone (not the deadline), for engine loops that poll an atomic
+  /// (RefineControls::cancel); deadlines reach them as time limits.
+  const std::atomic<bool>* flag() const { return &stopped_; }
+
  private:
   std::atomic<bool> stopped_{false};
   const Clock::time_point deadline_;

@@ -47,3 +47,33 @@ frogger_add_test(test_server_binary
 target_compile_definitions(test_server_binary PRIVATE
   FROGGER_SERVER_BINARY="$<TARGET_FILE:frogger-server>")
 add_dependencies(test_server_binary frogger-server)
+
+frogger_add_test(test_engine_solver
+  SOURCES test_engine_solver.cpp
+  LIBS frogger_server_core
+  LABELS unit)
+
+# The real frogger-server with the engine, through the C++ client library (frogger::Client).
+if(TARGET frogger_client)
+  frogger_add_test(test_engine_server
+    SOURCES test_engine_server.cpp
+    LIBS frogger_server_core frogger_client
+    LABELS integration)
+  target_compile_definitions(test_engine_server PRIVATE
+    FROGGER_SERVER_BINARY="$<TARGET_FILE:frogger-server>")
+  add_dependencies(test_engine_server frogger-server)
+
+  # find_package(frogger_client) from an install tree (not under sanitizers: the consumer is a
+  # plain build): install the client component into a
+  # temporary prefix, then configure and build the example consumer (client_consumer/) against it.
+  if(NOT FROGGER_SANITIZE)
+  add_test(NAME test_client_package
+    COMMAND ${CMAKE_COMMAND}
+      -DBUILD_DIR=${CMAKE_BINARY_DIR}
+      -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/client_consumer
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/client_package
+      -DGENERATOR=${CMAKE_GENERATOR}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/client_consumer/check_package.cmake)
+  set_tests_properties(test_client_package PROPERTIES LABELS integration TIMEOUT 300)
+  endif()
+endif()

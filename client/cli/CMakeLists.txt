@@ -1,0 +1,32 @@
+# The `frogger` command line tool: one source file per subcommand.
+# frogger_cli_support: what the subcommands and frogger-bench (tests/bench/table1) share —
+# object / robot specs, the paper's two settings, percentiles, JSON records.
+add_library(frogger_cli_support STATIC
+  grasp_setting.cpp
+  object_spec.cpp
+  percentiles.cpp
+  robot_spec.cpp
+  trial_json.cpp
+  worst_violation.cpp)
+target_include_directories(frogger_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(frogger_cli_support
+  PUBLIC frogger_refine nlohmann_json::nlohmann_json
+  PRIVATE frogger_warnings)
+
+add_executable(frogger
+  main.cpp
+  refine_command.cpp
+  robots_command.cpp
+  usage_error.cpp)
+target_link_libraries(frogger PRIVATE frogger_cli_support frogger_robot CLI11::CLI11 frogger_warnings)
+# Remote mode (`health`, `remote-refine`): the gRPC client library, when the server API is built.
+if(TARGET frogger_client)
+  target_sources(frogger PRIVATE health_command.cpp remote_connection.cpp remote_refine_command.cpp)
+  target_link_libraries(frogger PRIVATE frogger_client)
+  target_compile_definitions(frogger PRIVATE FROGGER_REMOTE_MODE=1)
+  set_source_files_properties(health_command.cpp remote_connection.cpp remote_refine_command.cpp
+                              PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
+endif()
+# GCC 12 reports a false -Wnull-dereference inside CLI11's inlined string splitting (a
+# middle-end warning that system-header suppression does not catch); only main.cpp parses.
+set_source_files_properties(main.cpp refine_command.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)

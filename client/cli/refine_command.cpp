@@ -1,0 +1,245 @@
+#include "refine_command.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <numeric>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "common/error.hpp"
+#include "grasp_setting.hpp"
+#include "object_spec.hpp"
+#include "percentiles.hpp"
+#include "refine/trial_loop.hpp"
+#include "robot_spec.hpp"
+#include "trial_json.hpp"
+#include "worst_violation.hpp"
+
+namespace frogger::cli {
+namespace {
+
+struct RefineCommandOptions {
+  std::string robot;
+  std::string urdf;
+  std::string hand;
+  std::string object;
+  int num_trials = 10;
+  std::uint64_t seed = 0;
+  std::string json_path;
+  std::string method = "frogger";
+  int threads = 1;
+  double friction_coefficient = RefineOptions{}.friction_coefficient;
+  double trial_time_limit_s = RefineOptions{}.trial_time_limit_s;
+  int max_solves_per_trial = 0;
+  double scale = 1.0;
+};
+
+double mean(const std::vector<double>& values) {
+  if (values.empty()) return std::nan("");
+  return std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size());
+}
+
+std::string fixed(double value, int precision) {
+  if (std::isnan(value)) return "-";
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(precision) << value;
+  return out.str();
+}
+
+std::string scientific(double value) {
+  if (std::isnan(value)) return "-";
+  std::ostringstream out;
+  out << std::scientific << std::setprecision(2) << value;
+  return out.str();
+}
+
+void print_trial_table(const std::vector<TrialResult>& trials, const RefineTolerances& tolerances,
+                       std::ostream& out) {
+  out << std::right << std::setw(5) << "trial" << std::setw(10) << "feasible" << std::setw(8)
+      << "solves" << std::setw(11) << "total s" << std::setw(13) << "s per solve" << std::setw(8)
+      << "m*l*" << std::setw(10) << "eps" << "  worst violation (value, x tolerance)\n";
+  for (std::size_t i = 0; i < trials.size(); ++i) {
+    const TrialResult& trial = trials[i];
+    const GraspEvaluation& e = trial.result.evaluation;
+    const WorstViolation worst = worst_violation(e.violations, tolerances);
+    out << std::setw(5) << i << std::setw(10) << (trial.feasible ? "yes" : "no") << std::setw(8)
+        << trial.num_solves << std::setw(11) << fixed(trial.total_time_s, 4) << std::setw(13)
+        << fixed(mean(trial.solve_times_s), 4) << std::setw(8) << fixed(e.normalized_min_weight, 3)
+        << std::setw(10) << scientific(e.epsilon) << "  " << worst.group;
+    if (worst.group != "none") out << " " << scientific(worst.value) << " (" << fixed(worst.ratio, 2) << ")";
+    out << "\n";
+  }
+}
+
+std::vector<double> collect(const std::vector<TrialResult>& trials, bool feasible_only,
+                            double (*field)(const TrialResult&)) {
+  std::vector<double> values;
+  for (const TrialResult& trial : trials) {
+    if (!feasible_only || trial.feasible) values.push_back(field(trial));
+  }
+  return values;
+}
+
+nlohmann::json summary_json(const std::vector<TrialResult>& trials) {
+  std::vector<double> solve_times;
+  for (const TrialResult& trial : trials) {
+    solve_times.insert(solve_times.end(), trial.solve_times_s.begin(), trial.solve_times_s.end());
+  }
+  const auto feasible = std::count_if(trials.begin(), trials.end(), [](const TrialResult& t) { return t.feasible; });
+  return {
+      {"trials", trials.size()},
+      {"feasible", feasible},
+      {"num_solves", quartiles_json(quartiles(collect(trials, false, [](const TrialResult& t) {
+         return static_cast<double>(t.num_solves);
+       })))},
+      {"total_time_s",
+       quartiles_json(quartiles(collect(trials, false, [](const TrialResult& t) { return t.total_time_s; })))},
+      {"time_per_solve_s", quartiles_json(quartiles(solve_times))},
+      {"l_norm", quartiles_json(quartiles(collect(trials, true, [](const TrialResult& t) {
+         return t.result.evaluation.normalized_min_weight;
+       })))},
+      {"eps", quartiles_json(quartiles(collect(trials, true, [](const TrialResult& t) {
+         return t.result.evaluation.epsilon;
+       })))},
+      {"statistics", "median and quartiles by linear interpolation (NumPy default); time_per_solve_s "
+                     "over every solve of every trial (SLSQP + check, without sampling); l_norm and eps "
+                     "over feasible trials only"},
+  };
+}
+
+void print_summary_line(const nlohmann::json& summary, std::ostream& out) {
+  const auto median = [&](const char* key) {
+    const nlohmann::json& value = summary[key]["median"];
+    return value.is_null() ? std::nan("") : value.get<double>();
+  };
+  const auto trials = summary["trials"].get<std::size_t>();
+  const auto feasible = summary["feasible"].get<std::size_t>();
+  const double percent = trials > 0 ? 100.0 * static_cast<double>(feasible) / static_cast<double>(trials) : 0.0;
+  out << "summary: feasible " << feasible << "/" << trials << " (" << fixed(percent, 1) << "%), median solves "
+      << fixed(median("num_solves"), 1) << ", median total " << fixed(median("total_time_s"), 4)
+      << " s, median time per solve " << fixed(median("time_per_solve_s"), 4)
+      << " s; over feasible trials: median m*l* " << fixed(median("l_norm"), 3) << ", median eps "
+      << scientific(median("eps")) << "\n";
+}
+
+RefineMethod parse_method(const std::string& name) {
+  if (name == "frogger") return RefineMethod::kFrogger;
+  if (name == "wu") return RefineMethod::kWu;
+  throw InputError("--method: '" + name + "' is not a method (valid: frogger, wu)");
+}
+
+int run_refine(const RefineCommandOptions& o) {
+  try {
+    require(!o.robot.empty() || !o.urdf.empty(), "--robot: give a builtin robot name, a hand spec path, or --urdf with --hand");
+    const RobotModelPtr robot = o.urdf.empty() ? load_robot_spec(o.robot, "--robot") : load_robot_files(o.urdf, o.hand);
+    const auto object = load_object_spec(o.object, o.scale, "--object");
+
+    RefineOptions options;
+    options.method = parse_method(o.method);
+    options.friction_coefficient = o.friction_coefficient;
+    options.trial_time_limit_s = o.trial_time_limit_s;
+    options.max_solves_per_trial = o.max_solves_per_trial;
+    options.seed = o.seed;
+    const GraspSetting setting = make_grasp_setting(robot, object, options);
+
+    std::cout << "frogger refine: robot " << robot->name() << " (" << to_string(robot->base_type())
+              << " base), object " << object->name() << (setting.on_table ? " on the table" : " at the origin")
+              << ", method " << o.method << ", " << o.num_trials << " trial(s), seed " << o.seed << ", "
+              << o.threads << " thread(s)\n";
+    const std::vector<TrialResult> trials = generate_trials(setting.scene, *setting.sampler, o.num_trials, o.threads);
+    const RefineOptions& used = setting.scene->options();
+    print_trial_table(trials, used.tolerances, std::cout);
+    const nlohmann::json summary = summary_json(trials);
+    print_summary_line(summary, std::cout);
+
+    if (!o.json_path.empty()) {
+      nlohmann::json document;
+      document["robot"] = robot->name();
+      document["object"] = object->name();
+      document["object_spec"] = o.object;
+      document["method"] = o.method;
+      document["coordinate_names"] = robot->coordinate_names();
+      nlohmann::json tips = nlohmann::json::array();
+      for (const Fingertip& tip : robot->fingertips()) tips.push_back(tip.name);
+      document["fingertips"] = std::move(tips);
+      const Eigen::Isometry3d& X_WO = setting.scene->X_WO();
+      const Eigen::Quaterniond q_WO(X_WO.rotation());
+      document["X_WO"] = {{"p_WO", vector_json(X_WO.translation())},
+                          {"q_WO_wxyz", {q_WO.w(), q_WO.x(), q_WO.y(), q_WO.z()}}};
+      document["options"] = {{"seed", o.seed},
+                             {"threads", o.threads},
+                             {"friction_coefficient", used.friction_coefficient},
+                             {"pyramid_sides", used.pyramid_sides},
+                             {"min_normalized_min_weight", used.min_normalized_min_weight},
+                             {"trial_time_limit_s", used.trial_time_limit_s},
+                             {"max_solves_per_trial", used.max_solves_per_trial},
+                             {"table", used.table},
+                             {"scale", o.scale}};
+      nlohmann::json records = nlohmann::json::array();
+      for (std::size_t i = 0; i < trials.size(); ++i) {
+        nlohmann::json record = trial_json(*robot, trials[i]);
+        record["trial"] = i;
+        records.push_back(std::move(record));
+      }
+      document["trials"] = std::move(records);
+      document["summary"] = summary;
+      write_json_file(document, o.json_path, "--json");
+      std::cout << "wrote " << o.json_path << "\n";
+    }
+    return 0;
+  } catch (const InputError& e) {
+    std::cerr << "frogger refine: error: " << e.what() << "\n";
+    return 2;
+  }
+}
+
+}  // namespace
+
+void add_refine_command(CLI::App& app, int& exit_status) {
+  auto options = std::make_shared<RefineCommandOptions>();
+  CLI::App* command = app.add_subcommand(
+      "refine", "Sample and refine grasps in-process: n trials of the sample -> refine loop");
+  command->alias("generate");
+  CLI::Option* robot = command->add_option(
+      "--robot", options->robot, "Builtin robot (allegro_rh, fr3_allegro_rh, barrett_bh280) or a .hand.json path");
+  CLI::Option* urdf = command->add_option("--urdf", options->urdf, "A URDF file (with --hand)")->check(CLI::ExistingFile);
+  CLI::Option* hand = command->add_option("--hand", options->hand, "Its hand spec (.hand.json)")->check(CLI::ExistingFile);
+  urdf->needs(hand);
+  hand->needs(urdf);
+  urdf->excludes(robot);
+  command
+      ->add_option("--object", options->object,
+                   "Mesh file, builtin object name, or primitive spec: sphere:R, box:X,Y,Z, cylinder:R,L, "
+                   "capsule:R,L, ellipsoid:A,B,C (m)")
+      ->required();
+  command->add_option("--n", options->num_trials, "Number of trials")->check(CLI::Range(1, 1000000))->capture_default_str();
+  command->add_option("--seed", options->seed, "Seed of the request (trial i uses candidate_seed(seed, i))")
+      ->capture_default_str();
+  command->add_option("--json", options->json_path, "Write the full results to this JSON file");
+  command->add_option("--method", options->method, "frogger or wu (Wu et al. baseline)")
+      ->check(CLI::IsMember({"frogger", "wu"}))
+      ->capture_default_str();
+  command->add_option("--threads", options->threads, "Worker threads")->check(CLI::Range(1, 1024))->capture_default_str();
+  command->add_option("--mu", options->friction_coefficient, "Friction coefficient")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  command->add_option("--time-limit", options->trial_time_limit_s, "Wall-clock limit of one trial (s)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  command->add_option("--max-solves", options->max_solves_per_trial, "At most this many solves per trial (0: no limit)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  command->add_option("--scale", options->scale, "Multiply every object length by this (e.g. 0.001 for mm meshes)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  command->callback([options, &exit_status] { exit_status = run_refine(*options); });
+}
+
+}  // namespace frogger::cli

@@ -1,0 +1,30 @@
+#include "remote_connection.hpp"
+
+#include <cstdlib>
+
+namespace frogger::cli {
+
+void add_remote_options(CLI::App& command, RemoteConnection& connection) {
+  command.add_option("--server", connection.server, "frogger-server address HOST:PORT")->required();
+  command.add_option("--token", connection.token,
+                     "bearer token (default: $FROGGER_AUTH_TOKEN when set)");
+  command.add_option("--connect-timeout", connection.connect_timeout_s,
+                     "seconds to wait for the connection")
+      ->capture_default_str();
+  command.add_option("--timeout", connection.call_timeout_s, "deadline of each call in seconds (0: none)")
+      ->capture_default_str();
+}
+
+ClientOptions client_options(const RemoteConnection& connection) {
+  ClientOptions options;
+  options.target = connection.server;
+  options.auth_token = connection.token;
+  if (options.auth_token.empty()) {
+    if (const char* token = std::getenv("FROGGER_AUTH_TOKEN")) options.auth_token = token;
+  }
+  options.connect_timeout = std::chrono::milliseconds(static_cast<long long>(connection.connect_timeout_s * 1000));
+  options.call_timeout = std::chrono::milliseconds(static_cast<long long>(connection.call_timeout_s * 1000));
+  return options;
+}
+
+}  // namespace frogger::cli

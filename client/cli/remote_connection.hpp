@@ -1,0 +1,24 @@
+#pragma once
+// Options every remote subcommand shares: where the server is and how to authenticate.
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "frogger/client/client.hpp"
+
+namespace frogger::cli {
+
+struct RemoteConnection {
+  std::string server;  ///< HOST:PORT
+  std::string token;   ///< bearer token; empty: $FROGGER_AUTH_TOKEN when set
+  double connect_timeout_s = 5.0;
+  double call_timeout_s = 0.0;  ///< 0: no deadline
+};
+
+/// Adds --server (required), --token, --connect-timeout and --timeout to `command`.
+void add_remote_options(CLI::App& command, RemoteConnection& connection);
+
+ClientOptions client_options(const RemoteConnection& connection);
+
+}  // namespace frogger::cli

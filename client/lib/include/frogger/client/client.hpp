@@ -1,0 +1,116 @@
+#pragma once
+// frogger::Client: the C++ client of the frogger grasp server (API: frogger/v1/frogger.proto,
+// installed with this package under share/frogger/proto).
+//
+//   frogger::Client client({.target = "127.0.0.1:50051"});
+//   const std::string object = client.register_object_file("mug.obj");
+//   frogger::v1::RefineRequest request;                 // robot_id, object_id, options, candidates
+//   std::vector<frogger::v1::GraspResult> results = client.refine(request);
+//
+// Models are remembered once registered: when a call answers NOT_FOUND for a robot or object
+// this client registered (a restarted or fresh replica has an empty cache), the client
+// registers it again and retries the call once. Ids are content hashes, so they do not change.
+// Every failure throws ClientError (status code + the server's message).
+//
+// Thread-safe: one Client may be used by many threads at once (calls share one channel).
+
+#include <chrono>
+#include <cstddef>
+#include <functional>
+#include <future>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <grpcpp/channel.h>
+
+#include "frogger/client/client_error.hpp"
+#include "frogger/v1/frogger.grpc.pb.h"
+
+namespace frogger {
+
+struct ClientOptions {
+  std::string target = "127.0.0.1:50051";  ///< HOST:PORT of the server
+  /// The constructor waits this long for the channel to be ready (ClientError UNAVAILABLE).
+  std::chrono::milliseconds connect_timeout{5000};
+  /// Deadline of each call (0: none). Refinement calls can take long: size it to the batch.
+  std::chrono::milliseconds call_timeout{0};
+  std::string auth_token;  ///< sent as "authorization: Bearer <token>" when not empty
+  bool tls = false;        ///< TLS with the system roots, or `root_certificates_pem` when set
+  std::string root_certificates_pem;
+  int max_message_mb = 256;  ///< send and receive limit (batches of meshes can be large)
+};
+
+/// One answer of refine_stream(): the candidate's index (its position in the input) and its
+/// result or its in-band error.
+using StreamCallback = std::function<void(const v1::RefineStreamResponse&)>;
+
+class Client {
+ public:
+  /// Connects to options.target and waits until the channel is ready.
+  explicit Client(ClientOptions options);
+
+  /// Standard gRPC health check (grpc.health.v1.Health/Check) of `service` ("" = the server):
+  /// true when SERVING. Throws ClientError when the call itself fails.
+  bool healthy(const std::string& service = "");
+
+  // Registration. Each returns the model's id and remembers the request for re-registration.
+  std::string register_robot(const v1::RegisterRobotRequest& request);
+  /// URDF and hand spec files; every <mesh filename="..."> of the URDF is read relative to the
+  /// URDF's directory (a "package://<name>/" prefix is dropped first).
+  std::string register_robot_files(const std::string& urdf_path, const std::string& hand_spec_path);
+  std::string register_object(const v1::RegisterObjectRequest& request,
+                              v1::ObjectInfo* info = nullptr);
+  /// Mesh bytes; `format` the extension without dot ("obj"), `scale` to metres.
+  std::string register_object_bytes(std::string bytes, const std::string& format,
+                                    double scale = 1.0, v1::ObjectInfo* info = nullptr);
+  /// A mesh file; the format is its extension.
+  std::string register_object_file(const std::string& path, double scale = 1.0,
+                                   v1::ObjectInfo* info = nullptr);
+
+  v1::RobotInfo get_robot(const std::string& robot_id);
+  v1::ObjectInfo get_object(const std::string& object_id);
+  v1::ListModelsResponse list_models();
+
+  /// One result per candidate, in order.
+  std::vector<v1::GraspResult> refine(const v1::RefineRequest& request);
+  /// refine() on a background thread.
+  std::future<std::vector<v1::GraspResult>> refine_async(v1::RefineRequest request);
+
+  /// Streams `candidates` with at most `max_in_flight` unanswered at once and calls `on_answer`
+  /// (on the calling thread) for each answer as it arrives (any order; see candidate_index).
+  /// Returns when every candidate is answered; throws ClientError if the stream ends early.
+  void refine_stream(const v1::RefineSetup& setup, const std::vector<v1::Candidate>& candidates,
+                     std::size_t max_in_flight, const StreamCallback& on_answer);
+
+  /// Server-side sampling + refinement: calls `on_grasp` for each feasible grasp as it arrives
+  /// and returns them all.
+  std::vector<v1::GenerateResponse> generate(
+      const v1::GenerateRequest& request,
+      const std::function<void(const v1::GenerateResponse&)>& on_grasp = {});
+
+  /// Metrics and violations of given grasps, no refinement.
+  std::vector<v1::GraspResult> evaluate(const v1::EvaluateRequest& request);
+
+  const std::shared_ptr<grpc::Channel>& channel() const { return channel_; }
+
+ private:
+  std::unique_ptr<grpc::ClientContext> make_context() const;
+  /// Re-registers the remembered models among (robot_id, object_id); false if none is known.
+  bool reregister(const std::string& robot_id, const std::string& object_id);
+  /// Runs `call` and, on NOT_FOUND for a model this client knows, re-registers and retries once.
+  template <typename Call>
+  grpc::Status with_reregistration(const std::string& robot_id, const std::string& object_id,
+                                   Call&& call);
+
+  ClientOptions options_;
+  std::shared_ptr<grpc::Channel> channel_;
+  std::unique_ptr<v1::GraspService::Stub> stub_;
+  std::mutex known_mutex_;
+  std::map<std::string, v1::RegisterRobotRequest> known_robots_;
+  std::map<std::string, v1::RegisterObjectRequest> known_objects_;
+};
+
+}  // namespace frogger

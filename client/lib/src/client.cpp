@@ -1,0 +1,293 @@
+#include "frogger/client/client.hpp"
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <regex>
+#include <semaphore>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include <grpcpp/create_channel.h>
+#include <grpcpp/security/credentials.h>
+
+#include "health_probe.hpp"
+
+namespace frogger {
+
+namespace {
+
+std::string read_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw ClientError("read " + path.string(),
+                      grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "cannot open the file"));
+  }
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
+void throw_unless_ok(const char* rpc, const grpc::Status& status) {
+  if (!status.ok()) throw ClientError(rpc, status);
+}
+
+}  // namespace
+
+Client::Client(ClientOptions options) : options_(std::move(options)) {
+  grpc::ChannelArguments arguments;
+  const int limit = options_.max_message_mb * 1024 * 1024;
+  arguments.SetMaxReceiveMessageSize(limit);
+  arguments.SetMaxSendMessageSize(limit);
+  std::shared_ptr<grpc::ChannelCredentials> credentials;
+  if (options_.tls) {
+    grpc::SslCredentialsOptions ssl;
+    ssl.pem_root_certs = options_.root_certificates_pem;
+    credentials = grpc::SslCredentials(ssl);
+  } else {
+    credentials = grpc::InsecureChannelCredentials();
+  }
+  channel_ = grpc::CreateCustomChannel(options_.target, credentials, arguments);
+  const auto deadline = std::chrono::system_clock::now() + options_.connect_timeout;
+  if (!channel_->WaitForConnected(deadline)) {
+    throw ClientError("connect " + options_.target,
+                      grpc::Status(grpc::StatusCode::UNAVAILABLE,
+                                   "no connection within " +
+                                       std::to_string(options_.connect_timeout.count()) + " ms"));
+  }
+  stub_ = v1::GraspService::NewStub(channel_);
+}
+
+std::unique_ptr<grpc::ClientContext> Client::make_context() const {
+  auto context = std::make_unique<grpc::ClientContext>();
+  if (options_.call_timeout.count() > 0) {
+    context->set_deadline(std::chrono::system_clock::now() + options_.call_timeout);
+  }
+  if (!options_.auth_token.empty()) {
+    context->AddMetadata("authorization", "Bearer " + options_.auth_token);
+  }
+  return context;
+}
+
+bool Client::healthy(const std::string& service) {
+  auto context = make_context();
+  return client_detail::check_health(channel_, *context, service) == 1;  // SERVING
+}
+
+std::string Client::register_robot(const v1::RegisterRobotRequest& request) {
+  v1::RegisterRobotResponse response;
+  auto context = make_context();
+  throw_unless_ok("RegisterRobot", stub_->RegisterRobot(context.get(), request, &response));
+  std::lock_guard lock(known_mutex_);
+  known_robots_.insert_or_assign(response.robot_id(), request);
+  return response.robot_id();
+}
+
+std::string Client::register_robot_files(const std::string& urdf_path,
+                                         const std::string& hand_spec_path) {
+  v1::RegisterRobotRequest request;
+  request.set_urdf(read_file(urdf_path));
+  request.set_hand_spec(read_file(hand_spec_path));
+  const std::filesystem::path directory = std::filesystem::path(urdf_path).parent_path();
+  static const std::regex kMeshFilename(R"(<mesh[^>]*filename\s*=\s*\"([^\"]+)\")");
+  std::set<std::string> seen;
+  const std::string& urdf = request.urdf();
+  for (auto it = std::sregex_iterator(urdf.begin(), urdf.end(), kMeshFilename);
+       it != std::sregex_iterator(); ++it) {
+    const std::string filename = (*it)[1].str();
+    if (!seen.insert(filename).second) continue;
+    std::string relative = filename;
+    if (relative.starts_with("package://")) {
+      relative = relative.substr(relative.find('/', std::string("package://").size()) + 1);
+    } else if (relative.starts_with("file://")) {
+      relative = relative.substr(std::string("file://").size());
+    }
+    v1::MeshFile* mesh = request.add_meshes();
+    mesh->set_filename(filename);
+    const std::filesystem::path path(relative);
+    mesh->set_data(read_file(path.is_absolute() ? path : directory / path));
+  }
+  return register_robot(request);
+}
+
+std::string Client::register_object(const v1::RegisterObjectRequest& request, v1::ObjectInfo* info) {
+  v1::RegisterObjectResponse response;
+  auto context = make_context();
+  throw_unless_ok("RegisterObject", stub_->RegisterObject(context.get(), request, &response));
+  if (info != nullptr) *info = response.object();
+  std::lock_guard lock(known_mutex_);
+  known_objects_.insert_or_assign(response.object_id(), request);
+  return response.object_id();
+}
+
+std::string Client::register_object_bytes(std::string bytes, const std::string& format, double scale,
+                                          v1::ObjectInfo* info) {
+  v1::RegisterObjectRequest request;
+  request.mutable_mesh()->set_data(std::move(bytes));
+  request.mutable_mesh()->set_format(format);
+  if (scale != 1.0) request.mutable_mesh()->set_scale(scale);
+  return register_object(request, info);
+}
+
+std::string Client::register_object_file(const std::string& path, double scale, v1::ObjectInfo* info) {
+  std::string extension = std::filesystem::path(path).extension().string();
+  if (!extension.empty()) extension.erase(0, 1);
+  return register_object_bytes(read_file(path), extension, scale, info);
+}
+
+bool Client::reregister(const std::string& robot_id, const std::string& object_id) {
+  std::optional<v1::RegisterRobotRequest> robot;
+  std::optional<v1::RegisterObjectRequest> object;
+  {
+    std::lock_guard lock(known_mutex_);
+    if (auto it = known_robots_.find(robot_id); it != known_robots_.end()) robot = it->second;
+    if (auto it = known_objects_.find(object_id); it != known_objects_.end()) object = it->second;
+  }
+  if (robot) register_robot(*robot);
+  if (object) register_object(*object);
+  return robot.has_value() || object.has_value();
+}
+
+template <typename Call>
+grpc::Status Client::with_reregistration(const std::string& robot_id, const std::string& object_id,
+                                         Call&& call) {
+  grpc::Status status = call();
+  if (status.error_code() == grpc::StatusCode::NOT_FOUND && reregister(robot_id, object_id)) {
+    status = call();
+  }
+  return status;
+}
+
+v1::RobotInfo Client::get_robot(const std::string& robot_id) {
+  v1::GetRobotRequest request;
+  request.set_robot_id(robot_id);
+  v1::RobotInfo info;
+  throw_unless_ok("GetRobot", with_reregistration(robot_id, "", [&] {
+                    auto context = make_context();
+                    return stub_->GetRobot(context.get(), request, &info);
+                  }));
+  return info;
+}
+
+v1::ObjectInfo Client::get_object(const std::string& object_id) {
+  v1::GetObjectRequest request;
+  request.set_object_id(object_id);
+  v1::ObjectInfo info;
+  throw_unless_ok("GetObject", with_reregistration("", object_id, [&] {
+                    auto context = make_context();
+                    return stub_->GetObject(context.get(), request, &info);
+                  }));
+  return info;
+}
+
+v1::ListModelsResponse Client::list_models() {
+  v1::ListModelsResponse response;
+  auto context = make_context();
+  throw_unless_ok("ListModels", stub_->ListModels(context.get(), v1::ListModelsRequest(), &response));
+  return response;
+}
+
+std::vector<v1::GraspResult> Client::refine(const v1::RefineRequest& request) {
+  v1::RefineResponse response;
+  throw_unless_ok("Refine", with_reregistration(request.robot_id(), request.object_id(), [&] {
+                    response.Clear();
+                    auto context = make_context();
+                    return stub_->Refine(context.get(), request, &response);
+                  }));
+  return {std::make_move_iterator(response.mutable_results()->begin()),
+          std::make_move_iterator(response.mutable_results()->end())};
+}
+
+std::future<std::vector<v1::GraspResult>> Client::refine_async(v1::RefineRequest request) {
+  return std::async(std::launch::async,
+                    [this, request = std::move(request)] { return refine(request); });
+}
+
+void Client::refine_stream(const v1::RefineSetup& setup, const std::vector<v1::Candidate>& candidates,
+                           std::size_t max_in_flight, const StreamCallback& on_answer) {
+  if (max_in_flight == 0) max_in_flight = 1;
+  std::size_t answered = 0;
+  auto run = [&]() -> grpc::Status {
+    auto context = make_context();
+    auto stream = stub_->RefineStream(context.get());
+    v1::RefineStreamRequest first;
+    *first.mutable_setup() = setup;
+    if (!stream->Write(first)) return stream->Finish();
+    // The writer keeps at most max_in_flight candidates unanswered; the reader (this thread)
+    // frees a slot per answer.
+    std::counting_semaphore<> slots(static_cast<std::ptrdiff_t>(max_in_flight));
+    std::atomic<bool> stop_writing{false};
+    std::thread writer([&] {
+      v1::RefineStreamRequest message;
+      for (const v1::Candidate& candidate : candidates) {
+        slots.acquire();
+        if (stop_writing) break;
+        *message.mutable_candidate() = candidate;
+        if (!stream->Write(message)) break;
+      }
+      stream->WritesDone();
+    });
+    v1::RefineStreamResponse answer;
+    while (answered < candidates.size() && stream->Read(&answer)) {
+      ++answered;
+      slots.release();
+      on_answer(answer);
+    }
+    stop_writing = true;
+    slots.release(static_cast<std::ptrdiff_t>(candidates.size() + 1));
+    writer.join();
+    while (stream->Read(&answer)) {
+    }
+    grpc::Status status = stream->Finish();
+    if (status.ok() && answered < candidates.size()) {
+      status = grpc::Status(grpc::StatusCode::INTERNAL,
+                            "the stream ended after " + std::to_string(answered) + " of " +
+                                std::to_string(candidates.size()) + " answers");
+    }
+    return status;
+  };
+  grpc::Status status = run();
+  // A fresh replica fails the setup before answering anything: register again and retry.
+  if (status.error_code() == grpc::StatusCode::NOT_FOUND && answered == 0 &&
+      reregister(setup.robot_id(), setup.object_id())) {
+    status = run();
+  }
+  throw_unless_ok("RefineStream", status);
+}
+
+std::vector<v1::GenerateResponse> Client::generate(
+    const v1::GenerateRequest& request, const std::function<void(const v1::GenerateResponse&)>& on_grasp) {
+  std::vector<v1::GenerateResponse> grasps;
+  auto run = [&]() -> grpc::Status {
+    auto context = make_context();
+    auto reader = stub_->Generate(context.get(), request);
+    v1::GenerateResponse response;
+    while (reader->Read(&response)) {
+      if (on_grasp) on_grasp(response);
+      grasps.push_back(response);
+    }
+    return reader->Finish();
+  };
+  grpc::Status status = run();
+  if (status.error_code() == grpc::StatusCode::NOT_FOUND && grasps.empty() &&
+      reregister(request.robot_id(), request.object_id())) {
+    status = run();
+  }
+  throw_unless_ok("Generate", status);
+  return grasps;
+}
+
+std::vector<v1::GraspResult> Client::evaluate(const v1::EvaluateRequest& request) {
+  v1::EvaluateResponse response;
+  throw_unless_ok("Evaluate", with_reregistration(request.robot_id(), request.object_id(), [&] {
+                    response.Clear();
+                    auto context = make_context();
+                    return stub_->Evaluate(context.get(), request, &response);
+                  }));
+  return {std::make_move_iterator(response.mutable_results()->begin()),
+          std::make_move_iterator(response.mutable_results()->end())};
+}
+
+}  // namespace frogger

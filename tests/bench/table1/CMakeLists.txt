@@ -1,0 +1,13 @@
+# frogger-bench: Table I of the FRoGGeR paper (converged %, eps, m*l*, time per solve, solves,
+# total time) over an object set. A command line program, not a Google Benchmark binary: one
+# run takes minutes and reports distributions, not a per-iteration time.
+if(NOT TARGET frogger_cli_support)
+  return()
+endif()
+add_executable(frogger-bench
+  frogger_bench.cpp
+  bench_objects.cpp
+  table1_statistics.cpp)
+target_link_libraries(frogger-bench PRIVATE frogger_cli_support CLI11::CLI11 frogger_warnings)
+# Same GCC 12 false positive inside CLI11's inlined parsing as client/cli/main.cpp.
+set_source_files_properties(frogger_bench.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)

@@ -1,0 +1,192 @@
+// frogger-bench: reproduces Table I of the FRoGGeR paper (method.md §9) — every method on every
+// object, N trials of the sample → refine loop each, in the paper's setting for the robot
+// (floating hand: object at the origin; arm: object on the table 0.7 m in front of the base).
+//
+//   frogger-bench --robot allegro_rh --objects builtin --trials 20 --methods frogger,wu
+//                 --seed 0 --time-limit 60 --threads 1 --json table1.json
+//
+// Exit status 0 when it ran, 2 for bad input.
+
+#include <chrono>
+#include <cstdint>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "bench_objects.hpp"
+#include "common/error.hpp"
+#include "grasp_setting.hpp"
+#include "refine/trial_loop.hpp"
+#include "robot_spec.hpp"
+#include "table1_statistics.hpp"
+#include "trial_json.hpp"
+
+namespace {
+
+using namespace frogger;
+
+struct BenchOptions {
+  std::string robot = "allegro_rh";
+  std::string objects = "builtin";
+  int trials = 20;
+  std::string methods = "frogger,wu";
+  std::uint64_t seed = 0;
+  double time_limit_s = 60.0;
+  int max_solves = 0;
+  int threads = 1;
+  double friction_coefficient = RefineOptions{}.friction_coefficient;
+  double scale = 1.0;
+  std::string hessian = "smooth";
+  std::string json_path;
+};
+
+HessianMethod parse_hessian(const std::string& name) {
+  if (name == "smooth") return HessianMethod::kSmooth;
+  if (name == "paper") return HessianMethod::kPaper;
+  throw InputError("--hessian: '" + name + "' is not a Hessian method (valid: smooth, paper)");
+}
+
+RefineMethod parse_method(const std::string& name) {
+  if (name == "frogger") return RefineMethod::kFrogger;
+  if (name == "wu") return RefineMethod::kWu;
+  throw InputError("--methods: '" + name + "' is not a method (valid: frogger, wu)");
+}
+
+std::vector<std::string> split_methods(const std::string& list) {
+  std::vector<std::string> methods;
+  std::stringstream stream(list);
+  std::string item;
+  while (std::getline(stream, item, ',')) {
+    parse_method(item);
+    methods.push_back(item);
+  }
+  require(!methods.empty(), "--methods: give at least one of frogger, wu");
+  return methods;
+}
+
+int run_bench(const BenchOptions& o) {
+  const std::vector<std::string> methods = split_methods(o.methods);
+  const HessianMethod hessian = parse_hessian(o.hessian);
+  const RobotModelPtr robot = cli::load_robot_spec(o.robot, "--robot");
+  const std::vector<bench::BenchObject> objects = bench::load_bench_objects(o.objects, o.scale);
+
+  std::cerr << "frogger-bench: robot " << robot->name() << ", " << objects.size() << " object(s), "
+            << o.trials << " trial(s) each, methods " << o.methods << ", seed " << o.seed << ", time limit "
+            << o.time_limit_s << " s, " << o.threads << " thread(s)\n";
+  std::vector<bench::BenchRecord> records;
+  std::vector<std::string> object_names;
+  nlohmann::json trial_records = nlohmann::json::array();
+  const auto start = std::chrono::steady_clock::now();
+  for (const bench::BenchObject& object : objects) {
+    object_names.push_back(object.name);
+    for (const std::string& method : methods) {
+      RefineOptions options;
+      options.method = parse_method(method);
+      options.friction_coefficient = o.friction_coefficient;
+      options.hessian_method = hessian;
+      options.trial_time_limit_s = o.time_limit_s;
+      options.max_solves_per_trial = o.max_solves;
+      // The same seed for every (object, method): both methods start from the same guesses.
+      options.seed = o.seed;
+      const cli::GraspSetting setting = cli::make_grasp_setting(robot, object.model, options);
+      const std::vector<TrialResult> trials = generate_trials(setting.scene, *setting.sampler, o.trials, o.threads);
+      int converged = 0;
+      for (std::size_t i = 0; i < trials.size(); ++i) {
+        converged += trials[i].feasible ? 1 : 0;
+        nlohmann::json record = cli::trial_json(*robot, trials[i]);
+        record["object"] = object.name;
+        record["method"] = method;
+        record["trial"] = i;
+        record["converged"] = trials[i].feasible;
+        trial_records.push_back(std::move(record));
+        records.push_back({object.name, method, trials[i]});
+      }
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::cerr << "  " << object.name << " / " << method << ": " << converged << "/" << trials.size()
+                << " converged (" << elapsed << " s elapsed)\n";
+    }
+  }
+
+  const std::vector<bench::Table1Row> rows = bench::table1_rows(records, methods, object_names);
+  std::cout << "robot " << robot->name() << ", objects " << o.objects << ", " << o.trials
+            << " trials per object, seed " << o.seed << ", time limit " << o.time_limit_s << " s, "
+            << o.threads << " thread(s)\n";
+  bench::print_table1(rows, std::cout);
+
+  if (!o.json_path.empty()) {
+    nlohmann::json summary, per_object;
+    for (const bench::Table1Row& row : rows) {
+      if (row.object == "overall") {
+        summary[row.method] = bench::row_json(row);
+      } else {
+        per_object[row.method][row.object] = bench::row_json(row);
+      }
+    }
+    nlohmann::json document;
+    document["robot"] = robot->name();
+    document["objects"] = object_names;
+    document["object_sources"] = nlohmann::json::array();
+    for (const bench::BenchObject& object : objects) document["object_sources"].push_back(object.source);
+    document["methods"] = methods;
+    document["coordinate_names"] = robot->coordinate_names();
+    document["options"] = {{"trials", o.trials},     {"seed", o.seed},
+                           {"time_limit_s", o.time_limit_s}, {"max_solves_per_trial", o.max_solves},
+                           {"threads", o.threads},   {"friction_coefficient", o.friction_coefficient},
+                           {"scale", o.scale},       {"table", !robot->has_floating_base()}};
+    document["definitions"] = bench::table1_definitions();
+    document["summary"] = summary;
+    document["per_object"] = per_object;
+    document["trials"] = std::move(trial_records);
+    cli::write_json_file(document, o.json_path, "--json");
+    std::cerr << "wrote " << o.json_path << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"frogger-bench: Table I of the FRoGGeR paper (converged %, eps, m*l*, times)"};
+  BenchOptions options;
+  app.add_option("--robot", options.robot, "Builtin robot name or a .hand.json path")->capture_default_str();
+  app.add_option("--objects", options.objects,
+                 "builtin | builtin:name,... | DIR (<name>/<name>[_clean].obj or flat meshes) | mesh file")
+      ->capture_default_str();
+  app.add_option("--trials", options.trials, "Trials per object and method")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  app.add_option("--methods", options.methods, "Comma-separated: frogger, wu")->capture_default_str();
+  app.add_option("--seed", options.seed, "Seed (trial i uses candidate_seed(seed, i))")->capture_default_str();
+  app.add_option("--time-limit", options.time_limit_s, "Wall-clock limit of one trial (s)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--max-solves", options.max_solves, "At most this many solves per trial (0: no limit)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--threads", options.threads, "Worker threads")->check(CLI::Range(1, 1024))->capture_default_str();
+  app.add_option("--mu", options.friction_coefficient, "Friction coefficient")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--scale", options.scale, "Multiply mesh lengths by this")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--hessian", options.hessian,
+                 "SDF Hessian on mesh objects: smooth (interpolated normals) or paper (seeded random estimate)")
+      ->capture_default_str();
+  app.add_option("--json", options.json_path, "Write every trial and the summary to this JSON file");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::cerr << "frogger-bench: error: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    return run_bench(options);
+  } catch (const InputError& e) {
+    std::cerr << "frogger-bench: error: " << e.what() << "\n";
+    return 2;
+  }
+}

@@ -1,0 +1,169 @@
+// End-to-end runs of the real `frogger` and `frogger-bench` executables on builtin objects:
+// JSON reports parse and carry their documented fields, and bad input exits with status 2.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+struct RunResult {
+  int exit_status = -1;
+  std::string output;  ///< stdout and stderr together
+};
+
+RunResult run(const std::string& command_line) {
+  RunResult result;
+  FILE* pipe = popen((command_line + " 2>&1").c_str(), "r");
+  if (pipe == nullptr) return result;
+  std::array<char, 4096> buffer{};
+  while (std::fgets(buffer.data(), static_cast<int>(buffer.size()), pipe) != nullptr) result.output += buffer.data();
+  const int status = pclose(pipe);
+  result.exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+nlohmann::json read_json(const fs::path& path) {
+  std::ifstream stream(path);
+  return nlohmann::json::parse(stream);
+}
+
+fs::path temp_path(const std::string& name) { return fs::path(::testing::TempDir()) / name; }
+
+const std::string kFrogger = FROGGER_CLI_BINARY;
+
+// The tolerances of RefineTolerances' defaults, to check that "feasible" agrees with the
+// reported violations.
+bool within_default_tolerances(const nlohmann::json& v) {
+  return v["joint_limits"].get<double>() <= 1e-2 && v["surface"].get<double>() <= 5e-4 &&
+         v["collision"].get<double>() <= 1e-3 && v["min_weight"].get<double>() <= 1e-5 &&
+         v["force_closure"].get<double>() <= 1e-5 && v["coupling"].get<double>() <= 1e-6;
+}
+
+TEST(CliRefine, TwoTrialsOnASphereWriteAConsistentReport) {
+  const fs::path json_path = temp_path("cli_refine_sphere.json");
+  fs::remove(json_path);
+  const RunResult r = run(kFrogger + " refine --robot allegro_rh --object analytic_sphere --n 2 --seed 0" +
+                          " --time-limit 10 --json " + json_path.string());
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("summary: feasible"));
+  const nlohmann::json doc = read_json(json_path);
+  EXPECT_EQ(doc["robot"], "allegro_rh");
+  EXPECT_EQ(doc["method"], "frogger");
+  const auto names = doc["coordinate_names"];
+  ASSERT_EQ(names.size(), 22u);
+  EXPECT_EQ(names[0], "base_x");
+  ASSERT_EQ(doc["trials"].size(), 2u);
+  int feasible = 0;
+  for (const nlohmann::json& trial : doc["trials"]) {
+    for (const char* key : {"seed", "feasible", "num_solves", "total_time_s", "solve_times_s", "q", "base",
+                            "l_norm", "eps", "violations", "contacts", "nlopt_status", "nlopt_status_name"}) {
+      EXPECT_TRUE(trial.contains(key)) << key;
+    }
+    EXPECT_EQ(trial["q"].size(), names.size());
+    EXPECT_EQ(trial["solve_times_s"].size(), trial["num_solves"].get<std::size_t>());
+    EXPECT_GE(trial["num_solves"].get<int>(), 1);
+    EXPECT_EQ(trial["base"]["q_WB_wxyz"].size(), 4u);
+    EXPECT_EQ(trial["contacts"].size(), 4u);  // the Allegro's four fingertips
+    for (const nlohmann::json& contact : trial["contacts"]) {
+      EXPECT_EQ(contact["p_O"].size(), 3u);
+      EXPECT_EQ(contact["n_O"].size(), 3u);
+    }
+    const bool is_feasible = trial["feasible"].get<bool>();
+    EXPECT_EQ(is_feasible, within_default_tolerances(trial["violations"])) << trial["violations"].dump();
+    if (is_feasible) {
+      ++feasible;
+      EXPECT_GE(trial["l_norm"].get<double>(), 0.3 - 1e-5);  // FRoGGeR's m*l* >= l_bar
+      EXPECT_EQ(trial["first_violated"], "");
+    }
+  }
+  EXPECT_EQ(doc["summary"]["feasible"].get<int>(), feasible);
+  EXPECT_EQ(doc["summary"]["trials"].get<int>(), 2);
+  fs::remove(json_path);
+}
+
+TEST(CliRefine, BadInputExitsWithStatusTwoAndNamesTheOption) {
+  struct Case {
+    std::string arguments;
+    std::string expected;  // in the one-line message
+  };
+  const std::vector<Case> cases{
+      {"refine --robot no_such_robot --object sphere:0.04", "--robot"},
+      {"refine --robot allegro_rh --object sphere:-0.04", "--object"},
+      {"refine --robot allegro_rh --object box:0.1,0.1", "--object"},
+      {"refine --robot allegro_rh --object /no/such/mesh.obj", "--object"},
+      {"refine --robot allegro_rh --object sphere:0.04 --n 0", "--n"},
+      {"refine --robot allegro_rh --object sphere:0.04 --method newton", "--method"},
+      {"refine --robot allegro_rh --object sphere:0.04 --mu -1", "--mu"},
+      {"refine --robot allegro_rh --object sphere:0.04 --bogus", "--bogus"},
+      {"refine --robot allegro_rh", "--object"},
+      {"refine --robot allegro_rh --object sphere:0.04 --n 1 --max-solves 1 --json /no/such/dir/out.json", "--json"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.arguments);
+    const RunResult r = run(kFrogger + " " + c.arguments);
+    EXPECT_EQ(r.exit_status, 2) << r.output;
+    EXPECT_THAT(r.output, HasSubstr(c.expected));
+    EXPECT_THAT(r.output, HasSubstr("error"));
+  }
+  EXPECT_EQ(run(kFrogger + " refine --help").exit_status, 0);
+}
+
+#ifdef FROGGER_BENCH_BINARY
+TEST(FroggerBench, BothMethodsOnOneObjectWriteTheSummarySchema) {
+  const fs::path json_path = temp_path("frogger_bench_sphere.json");
+  fs::remove(json_path);
+  const RunResult r = run(std::string(FROGGER_BENCH_BINARY) +
+                          " --robot allegro_rh --objects builtin:analytic_sphere --trials 2 --methods frogger,wu" +
+                          " --seed 1 --time-limit 3 --max-solves 4 --threads 2 --json " + json_path.string());
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("converged"));
+  EXPECT_THAT(r.output, HasSubstr("analytic_sphere"));
+  const nlohmann::json doc = read_json(json_path);
+  for (const char* method : {"frogger", "wu"}) {
+    SCOPED_TRACE(method);
+    const nlohmann::json& summary = doc["summary"][method];
+    EXPECT_EQ(summary["trials"], 2);
+    const double fraction = summary["converged_fraction"].get<double>();
+    EXPECT_GE(fraction, 0.0);
+    EXPECT_LE(fraction, 1.0);
+    for (const char* key : {"time_per_solve_s", "num_solves", "total_time_s", "l_norm", "eps"}) {
+      for (const char* stat : {"median", "q1", "q3"}) EXPECT_TRUE(summary[key].contains(stat)) << key << stat;
+    }
+    EXPECT_LE(summary["num_solves"]["q3"].get<double>(), 4.0);  // --max-solves
+  }
+  ASSERT_EQ(doc["trials"].size(), 4u);
+  for (const nlohmann::json& trial : doc["trials"]) {
+    for (const char* key : {"object", "method", "converged", "num_solves", "total_time_s", "solve_times_s",
+                            "l_norm", "eps", "violations"}) {
+      EXPECT_TRUE(trial.contains(key)) << key;
+    }
+    EXPECT_EQ(trial["converged"].get<bool>(), within_default_tolerances(trial["violations"]));
+  }
+  fs::remove(json_path);
+}
+
+TEST(FroggerBench, BadInputExitsWithStatusTwo) {
+  for (const std::string arguments : {"--methods frogger,newton", "--objects /no/such/dir", "--robot nope",
+                                      "--trials 0", "--objects builtin:nothing"}) {
+    SCOPED_TRACE(arguments);
+    const RunResult r = run(std::string(FROGGER_BENCH_BINARY) + " " + arguments);
+    EXPECT_EQ(r.exit_status, 2) << r.output;
+    EXPECT_THAT(r.output, HasSubstr("error"));
+  }
+}
+#endif
+
+}  // namespace

@@ -1,0 +1,82 @@
+#pragma once
+// Starts the real frogger-server executable (FROGGER_SERVER_BINARY) as a child process on an
+// ephemeral loopback port, reading the bound port from its "listening on" line.
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace frogger::testing {
+
+class ServerProcess {
+ public:
+  explicit ServerProcess(const std::vector<std::string>& args) {
+    int out[2];
+    if (pipe(out) != 0) throw std::runtime_error("pipe failed");
+    pid_ = fork();
+    if (pid_ == 0) {
+      dup2(out[1], STDOUT_FILENO);
+      close(out[0]);
+      close(out[1]);
+      std::vector<char*> argv{const_cast<char*>(FROGGER_SERVER_BINARY)};
+      for (const std::string& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));
+      argv.push_back(nullptr);
+      execv(FROGGER_SERVER_BINARY, argv.data());
+      _exit(127);
+    }
+    close(out[1]);
+    FILE* stream = fdopen(out[0], "r");
+    char line[512];
+    const std::string marker = "listening on ";
+    while (std::fgets(line, sizeof line, stream) != nullptr) {
+      const std::string text(line);
+      if (const auto at = text.find(marker); at != std::string::npos) {
+        target_ = text.substr(at + marker.size());
+        while (!target_.empty() && (target_.back() == '\n' || target_.back() == '\r')) target_.pop_back();
+        break;
+      }
+    }
+    std::fclose(stream);
+  }
+  ~ServerProcess() {
+    if (pid_ > 0 && !exited_) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+  }
+  ServerProcess(const ServerProcess&) = delete;
+  ServerProcess& operator=(const ServerProcess&) = delete;
+
+  const std::string& target() const { return target_; }
+  pid_t pid() const { return pid_; }
+
+  /// Sends SIGTERM and waits up to `timeout`: the exit code (128 + signal if killed by one),
+  /// -1 on timeout (the process is then killed).
+  int terminate(std::chrono::seconds timeout) {
+    kill(pid_, SIGTERM);
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end) {
+      int status = 0;
+      if (waitpid(pid_, &status, WNOHANG) == pid_) {
+        exited_ = true;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return -1;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  bool exited_ = false;
+  std::string target_;
+};
+
+}  // namespace frogger::testing
