@@ -12,8 +12,15 @@ packages=(
   libqhull-dev libglpk-dev liborocos-kdl-dev libkdl-parser-dev
   libcli11-dev nlohmann-json3-dev libssl-dev liburdfdom-tools
   libcpp-httplib-dev
-  python3 python3-numpy
+  python3 python3-numpy python3-grpcio python3-protobuf
+  docker-compose
 )
+
+# The Node.js interoperability test needs node and npm; a machine may already carry a Node.js
+# from elsewhere (which bundles npm and conflicts with Debian's npm package): keep it then.
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  packages+=(nodejs npm)
+fi
 
 sudo_cmd=()
 if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi

@@ -1,0 +1,70 @@
+# The Python client (client/python) against live frogger-server processes on loopback, and a
+# second gRPC stack (Node.js @grpc/grpc-js) for interoperability. The tests start their own
+# servers from $<TARGET_FILE:frogger-server>. They need Debian's python3-grpcio,
+# python3-protobuf, python3-numpy (and nodejs + npm for the Node check); without them the tests
+# are not registered and configure says why. Tests whose feature the server build lacks (Refine
+# answering UNIMPLEMENTED) exit 77, which ctest reports as skipped.
+set(FROGGER_PYTHON3 /usr/bin/python3 CACHE FILEPATH "Debian's Python 3 for the client tests")
+
+get_property(frogger_python_client_seen GLOBAL PROPERTY FROGGER_PYTHON_CLIENT_SEEN SET)
+if(NOT frogger_python_client_seen)
+  # client/CMakeLists.txt does not (yet) add client/python: add it here, once.
+  add_subdirectory(${PROJECT_SOURCE_DIR}/client/python ${PROJECT_BINARY_DIR}/client/python)
+endif()
+get_property(frogger_python_stubs_dir GLOBAL PROPERTY FROGGER_PYTHON_STUBS_DIR)
+if(NOT TARGET frogger_python_stubs OR NOT TARGET frogger-server)
+  message(STATUS "tests/unit/python: skipped (no Python stubs or no frogger-server target)")
+  return()
+endif()
+execute_process(COMMAND ${FROGGER_PYTHON3} -c "import grpc, google.protobuf, numpy"
+                RESULT_VARIABLE frogger_python_modules_missing OUTPUT_QUIET ERROR_QUIET)
+if(frogger_python_modules_missing)
+  message(STATUS "tests/unit/python: skipped (${FROGGER_PYTHON3} lacks grpc, protobuf or numpy:"
+                 " apt-get install python3-grpcio python3-protobuf python3-numpy)")
+  return()
+endif()
+
+set(frogger_python_env
+  "PYTHONPATH=${frogger_python_stubs_dir}:${PROJECT_SOURCE_DIR}/client/python:${CMAKE_CURRENT_SOURCE_DIR}"
+  "FROGGER_SERVER=$<TARGET_FILE:frogger-server>"
+  "FROGGER_ASSETS_DIR=${FROGGER_ASSETS_DIR}"
+  "PYTHONDONTWRITEBYTECODE=1")
+
+# frogger_add_python_test(<name> <script> [LABELS ...] [FIXTURES ...])
+function(frogger_add_python_test name script)
+  cmake_parse_arguments(ARG "" "" "LABELS;FIXTURES;ENV" ${ARGN})
+  add_test(NAME ${name} COMMAND ${FROGGER_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/${script}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(${name} PROPERTIES
+    ENVIRONMENT "${frogger_python_env};${ARG_ENV}"
+    LABELS "python;integration;${ARG_LABELS}"
+    SKIP_RETURN_CODE 77
+    TIMEOUT 120)
+  if(ARG_FIXTURES)
+    set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED "${ARG_FIXTURES}")
+  endif()
+endfunction()
+
+frogger_add_python_test(python_client test_client.py)
+frogger_add_python_test(python_client_fake_server test_client_fake_server.py)
+frogger_add_python_test(python_scale_out test_scale_out.py)
+
+# The Node.js check installs @grpc/grpc-js and @grpc/proto-loader from the lock file into the
+# build tree (npm ci; the npm cache makes later runs offline), as a fixture of its test.
+find_program(FROGGER_NODE node)
+find_program(FROGGER_NPM npm)
+if(NOT FROGGER_NODE OR NOT FROGGER_NPM)
+  message(STATUS "tests/unit/python: python_node_interop skipped (no node/npm: "
+                 "apt-get install nodejs npm)")
+  return()
+endif()
+set(frogger_node_dir ${CMAKE_CURRENT_BINARY_DIR}/node)
+add_test(NAME python_node_install
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/node
+                 -DWORK_DIR=${frogger_node_dir} -DNPM=${FROGGER_NPM}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/node/npm_ci.cmake)
+set_tests_properties(python_node_install PROPERTIES
+  FIXTURES_SETUP frogger_node_modules LABELS "python;integration" TIMEOUT 300)
+frogger_add_python_test(python_node_interop test_node_interop.py
+  FIXTURES frogger_node_modules
+  ENV "FROGGER_NODE=${FROGGER_NODE};FROGGER_NODE_DIR=${frogger_node_dir};FROGGER_PROTO_DIR=${PROJECT_SOURCE_DIR}/proto")

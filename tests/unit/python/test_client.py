@@ -1,0 +1,317 @@
+"""frogger_client against a live frogger-server on loopback: registration, numpy round trip,
+streaming with K candidates in flight, errors as exceptions, and the pure helpers."""
+
+import json
+import os
+import subprocess
+import sys
+import unittest
+
+import grpc
+import numpy as np
+
+import frogger_client as fc
+from frogger_client.rotations import matrix_from_rotation_vector, rotation_vector_from_matrix
+from frogger_test_support import ServerProcess, main, skip_unless_refine_works
+
+ASSETS = os.environ.get("FROGGER_ASSETS_DIR", "")
+EXAMPLES = os.path.join(os.path.dirname(fc.__file__), os.pardir, "examples")
+sys.path.insert(0, EXAMPLES)
+from learning_pipeline import StandInSampler  # noqa: E402  (the example is importable)
+
+# Short solves keep the suite fast; the assertions do not depend on convergence.
+FAST = {"max_evaluations": 40, "seed": 7}
+
+
+class HelperTest(unittest.TestCase):
+    """Pure client-side pieces: no server needed."""
+
+    def test_target_list_becomes_ipv4_scheme(self):
+        self.assertEqual(fc.target_string(["127.0.0.1:1", "127.0.0.1:2"]),
+                         "ipv4:127.0.0.1:1,127.0.0.1:2")
+        self.assertEqual(fc.target_string(["[::1]:1", "[::1]:2"]), "ipv6:[::1]:1,[::1]:2")
+        self.assertEqual(fc.target_string("dns:///frogger-headless:50051"),
+                         "dns:///frogger-headless:50051")
+        with self.assertRaisesRegex(ValueError, "dns:///"):
+            fc.target_string(["frogger-a:1", "frogger-b:2"])
+        with self.assertRaisesRegex(ValueError, "mix"):
+            fc.target_string(["127.0.0.1:1", "[::1]:2"])
+
+    def test_service_config_balances_and_retries_unavailable_only(self):
+        config = json.loads(fc.service_config())
+        self.assertEqual(config["loadBalancingConfig"], [{"round_robin": {}}])
+        policy = config["methodConfig"][0]["retryPolicy"]
+        self.assertEqual(policy["retryableStatusCodes"], ["UNAVAILABLE"])
+        self.assertEqual(config["methodConfig"][0]["name"], [{"service": "frogger.v1.GraspService"}])
+
+    def test_rotation_vector_round_trip_against_rodrigues(self):
+        rng = np.random.default_rng(3)
+        for angle in (0.0, 1e-9, 1e-4, 0.5, 1.5, 2.5, np.pi - 1e-7, np.pi):
+            for _ in range(10):
+                axis = rng.normal(size=3)
+                axis /= np.linalg.norm(axis)
+                R = matrix_from_rotation_vector(angle * axis)
+                # Independent oracle: the axis is R's fixed direction, the angle its trace.
+                self.assertLess(np.abs(R @ axis - axis).max(), 1e-12)
+                self.assertAlmostEqual(np.trace(R), 1.0 + 2.0 * np.cos(angle), places=12)
+                self.assertLess(np.abs(R.T @ R - np.eye(3)).max(), 1e-12)
+                omega = rotation_vector_from_matrix(R)
+                self.assertLess(np.abs(matrix_from_rotation_vector(omega) - R).max(), 1e-12)
+                if angle < np.pi - 1e-6:  # at π, ±axis are both right
+                    self.assertLess(np.abs(omega - angle * axis).max(), 1e-9)
+
+    def test_stand_in_sampler_faces_the_object(self):
+        nominal = np.linspace(0.0, 1.0, 22)
+        noiseless = dict(object_radius=0.05, standoff=0.02, joint_noise=0.0,
+                         position_noise=0.0, rotation_noise=0.0, seed=1)
+        rows = StandInSampler(nominal, **noiseless).batch(5)
+        self.assertEqual(rows.shape, (5, 22))
+        np.testing.assert_array_equal(rows[:, 6:], np.tile(nominal[6:], (5, 1)))
+        for row in rows:
+            R_WB = matrix_from_rotation_vector(row[3:6])
+            p_WP = row[0:3] + R_WB @ np.array([0.0, 0.0, 0.095])  # the palm origin
+            self.assertAlmostEqual(np.linalg.norm(p_WP), 0.07, places=12)
+            normal_W = R_WB @ np.array([1.0, 0.0, 0.0])
+            np.testing.assert_allclose(normal_W, -p_WP / np.linalg.norm(p_WP), atol=1e-12)
+        noisy = StandInSampler(nominal, 0.05, seed=4).batch(3)
+        np.testing.assert_array_equal(noisy, StandInSampler(nominal, 0.05, seed=4).batch(3))
+
+    def test_bad_candidate_shapes_raise_before_any_rpc(self):
+        client = fc.Client("127.0.0.1:1")  # nothing listens: the error must come first
+        with self.assertRaisesRegex(ValueError, r"shape \(2, 2, 2\)"):
+            client.refine("allegro_rh", "sphere", np.zeros((2, 2, 2)))
+        with self.assertRaisesRegex(ValueError, "N >= 1"):
+            client.refine("allegro_rh", "sphere", np.zeros((0, 22)))
+        with self.assertRaisesRegex(ValueError, "primitive 'torus'"):
+            client.register_primitive("torus", radius=1.0)
+        with self.assertRaises(ValueError):  # protobuf names the unknown field
+            client.refine("allegro_rh", "sphere", np.zeros((1, 22)), options={"mu": 0.5})
+        client.close()
+
+
+class LiveServerTest(unittest.TestCase):
+    """Registration and errors (need a server, not the refiner)."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.server = ServerProcess(threads=2)
+        cls.client = fc.Client(cls.server.address, timeout=60.0)
+        cls.client.wait_for_ready(timeout=20.0)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.client.close()
+        exit_code = cls.server.stop()
+        assert exit_code == 0, f"frogger-server exited with {exit_code}"
+
+    def test_builtin_robot_describes_its_coordinates(self):
+        robot = self.client.robot("allegro_rh")
+        self.assertEqual(robot.nq, 22)
+        self.assertTrue(robot.floating_base)
+        self.assertEqual(robot.coordinate_names[:6],
+                         ("base_x", "base_y", "base_z", "base_rx", "base_ry", "base_rz"))
+        self.assertEqual(robot.fingertips, ("index", "middle", "ring", "thumb"))
+        self.assertEqual(robot.nominal_q.dtype, np.float64)
+        self.assertEqual(robot.q_lower.shape, (22,))
+        self.assertTrue(np.all(robot.q_lower[6:] <= robot.q_upper[6:]))
+
+    def test_register_robot_from_files_is_content_addressed(self):
+        folder = os.path.join(ASSETS, "robots", "barrett_bh280")
+        args = (os.path.join(folder, "barrett_bh280.urdf"),
+                os.path.join(folder, "barrett_bh280.hand.json"))
+        first = self.client.register_robot(*args)
+        second = self.client.register_robot(*args)
+        self.assertRegex(first.id, r"^sha256:[0-9a-f]{64}$")
+        self.assertEqual(first.id, second.id)
+        self.assertTrue(second.already_registered)
+        self.assertEqual(self.client.robot(first.id).coordinate_names, first.coordinate_names)
+
+    def test_register_mesh_and_primitive(self):
+        cup = self.client.register_object(os.path.join(ASSETS, "objects", "cup.obj"))
+        self.assertRegex(cup.id, r"^sha256:")
+        self.assertTrue(np.all(cup.aabb_max > cup.aabb_min))
+        box = self.client.register_primitive("box", size=(0.1, 0.06, 0.2))
+        np.testing.assert_allclose(box.aabb_max, [0.05, 0.03, 0.1])
+        self.assertTrue(box.watertight)
+        self.assertAlmostEqual(box.volume, 0.1 * 0.06 * 0.2, places=12)
+        self.assertEqual(self.client.object(box.id).id, box.id)
+
+    def test_bad_input_surfaces_as_froggererror(self):
+        with self.assertRaises(fc.FroggerError) as caught:
+            self.client.register_primitive("sphere", radius=-1.0)
+        self.assertEqual(caught.exception.code, grpc.StatusCode.INVALID_ARGUMENT)
+        with self.assertRaises(fc.FroggerError) as caught:
+            self.client.robot("no_such_robot")
+        self.assertEqual(caught.exception.code, grpc.StatusCode.NOT_FOUND)
+        # A wrong-length candidate is rejected at validation, whether or not Refine is wired.
+        with self.assertRaises(fc.FroggerError) as caught:
+            self.client.refine("allegro_rh", "sphere", np.zeros((2, 21)))
+        self.assertEqual(caught.exception.code, grpc.StatusCode.INVALID_ARGUMENT)
+        self.assertIn("candidates[0].q: expected 22 values", caught.exception.details)
+        self.assertIn("INVALID_ARGUMENT", str(caught.exception))
+
+    def test_unknown_object_is_not_found_not_reregistered(self):
+        with self.assertRaises(fc.FroggerError) as caught:
+            self.client.refine("allegro_rh", "sha256:" + "0" * 64, np.zeros((1, 22)))
+        self.assertEqual(caught.exception.code, grpc.StatusCode.NOT_FOUND)
+
+    def test_missing_urdf_mesh_is_named(self):
+        folder = self.id().replace(".", "_")
+        path = os.path.join(os.environ.get("TMPDIR", "/tmp"), folder + ".urdf")
+        with open(path, "w", encoding="utf-8") as file:
+            file.write('<robot name="r"><link name="a"><collision><geometry>'
+                       '<mesh filename="package://r/meshes/finger.stl"/></geometry></collision>'
+                       '</link></robot>')
+        try:
+            with self.assertRaisesRegex(FileNotFoundError, "package://r/meshes/finger.stl"):
+                self.client.register_robot(path, path)
+        finally:
+            os.remove(path)
+
+
+class RefineTest(unittest.TestCase):
+    """Refine and RefineStream: skipped while the server answers UNIMPLEMENTED."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.server = ServerProcess(threads=2)
+        cls.client = fc.Client(cls.server.address, timeout=60.0)
+        cls.client.wait_for_ready(timeout=20.0)
+        try:
+            skip_unless_refine_works(cls.client)
+        except unittest.SkipTest:
+            cls.tearDownClass()
+            raise
+        cls.robot = cls.client.robot("allegro_rh")
+        cls.sphere = cls.client.object("sphere")
+        sampler = StandInSampler(cls.robot.nominal_q, object_radius=float(cls.sphere.aabb_max[0]),
+                                 seed=11)
+        cls.candidates = sampler.batch(12)
+        cls.batch = cls.client.refine(cls.robot, cls.sphere, cls.candidates, options=FAST)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.client.close()
+        cls.server.stop()
+
+    def test_numpy_round_trip(self):
+        r = self.batch
+        n = len(self.candidates)
+        self.assertEqual(len(r), n)
+        self.assertEqual((r.q.shape, r.q.dtype), ((n, 22), np.float64))
+        self.assertEqual((r.feasible.shape, r.feasible.dtype), ((n,), np.bool_))
+        for array in (r.normalized_min_weight, r.epsilon, r.solve_time, r.nlopt_status,
+                      r.iterations, *r.violations.values()):
+            self.assertEqual(array.shape, (n,))
+        self.assertEqual(r.p_OC.shape, (n, 4, 3))
+        self.assertEqual(r.quat_WB.shape, (n, 4))
+        self.assertEqual(r.rpcs, 1)
+        self.assertTrue(np.all(np.isfinite(r.q)))
+        self.assertTrue(np.all(r.solve_time > 0.0))
+        self.assertLessEqual(r.normalized_min_weight.max(), 1.0 + 1e-9)
+        for i, message in enumerate(r.messages):
+            self.assertEqual(message.candidate_index, i)
+            np.testing.assert_array_equal(r.q[i], np.asarray(message.q))
+            self.assertEqual(r.feasible[i], message.feasible)
+        # The base pose reported is the one q* encodes (position and rotation vector).
+        np.testing.assert_allclose(r.p_WB, r.q[:, 0:3], atol=1e-12)
+        for i in range(n):
+            w, x, y, z = r.quat_WB[i]
+            R = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                          [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                          [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+            np.testing.assert_allclose(R, matrix_from_rotation_vector(r.q[i, 3:6]), atol=1e-9)
+        # Feasible means every violation within the default tolerances.
+        within = ((r.violations["surface"] <= 5e-4) & (r.violations["collision"] <= 1e-3)
+                  & (r.violations["joint_limits"] <= 1e-2) & (r.violations["min_weight"] <= 1e-5))
+        np.testing.assert_array_equal(r.feasible, within)
+
+    def test_results_do_not_depend_on_chunking(self):
+        chunked = self.client.refine(self.robot, self.sphere, self.candidates, options=FAST,
+                                     chunk_size=5, max_concurrent_rpcs=2)
+        self.assertEqual(chunked.rpcs, 3)
+        np.testing.assert_array_equal(chunked.q, self.batch.q)
+        self.assertEqual([m.candidate_index for m in chunked.messages], list(range(12)))
+
+    def test_stream_keeps_k_in_flight(self):
+        produced = []
+
+        def producer():
+            for start in range(0, 12, 3):  # batches of 3, as a sampler would yield them
+                produced.append(start)
+                yield self.candidates[start:start + 3]
+
+        stream = self.client.refine_stream(self.robot, self.sphere, producer(), in_flight=4,
+                                           options=FAST)
+        answers = {}
+        for grasp in stream:
+            self.assertIsNone(grasp.error)
+            self.assertNotIn(grasp.index, answers)
+            answers[grasp.index] = grasp
+            self.assertLessEqual(stream.sent - stream.received, 4)
+        self.assertEqual(sorted(answers), list(range(12)))
+        self.assertLessEqual(stream.max_in_flight, 4)
+        self.assertGreaterEqual(stream.max_in_flight, 2)  # the window was actually used
+        self.assertEqual((stream.sent, stream.received), (12, 12))
+        # Candidate i of a stream is refined exactly as candidate i of a batch.
+        streamed = np.stack([answers[i].q for i in range(12)])
+        np.testing.assert_array_equal(streamed, self.batch.q)
+        np.testing.assert_array_equal([answers[i].feasible for i in range(12)],
+                                      self.batch.feasible)
+
+    def test_stream_answers_a_bad_candidate_in_band(self):
+        rows = [self.candidates[0], self.candidates[1][:-1], self.candidates[2]]
+        answers = {g.index: g for g in self.client.refine_stream(
+            self.robot, self.sphere, rows, in_flight=2, options=FAST)}
+        self.assertEqual(sorted(answers), [0, 1, 2])
+        self.assertEqual(answers[1].error.code, grpc.StatusCode.INVALID_ARGUMENT)
+        self.assertIsNone(answers[0].error)
+        np.testing.assert_array_equal(answers[2].q, self.batch.q[2])
+
+    def test_stream_with_bad_setup_raises(self):
+        with self.assertRaises(fc.FroggerError) as caught:
+            list(self.client.refine_stream(self.robot, "sha256:" + "1" * 64,
+                                           self.candidates[:2], options=FAST))
+        self.assertEqual(caught.exception.code, grpc.StatusCode.NOT_FOUND)
+
+    def test_stream_reports_a_failing_producer(self):
+        def producer():
+            yield self.candidates[0]
+            raise RuntimeError("sampler crashed")
+
+        with self.assertRaisesRegex(RuntimeError, "sampler crashed"):
+            list(self.client.refine_stream(self.robot, self.sphere, producer(), options=FAST))
+
+    def test_reregisters_on_a_replica_that_lacks_the_object(self):
+        # Two replicas behind one round-robin channel; the box is registered through the
+        # channel, so only one of them has it until a NOT_FOUND makes the client register again.
+        other = ServerProcess(threads=1)
+        try:
+            with fc.Client([self.server.address, other.address], timeout=60.0) as client:
+                client.wait_for_ready(timeout=20.0)
+                for _ in range(4):  # let both subchannels connect before picking
+                    client.list_models()
+                box = client.register_primitive("box", size=(0.05, 0.05, 0.08))
+                result = client.refine(self.robot, box, self.candidates[:6], options=FAST,
+                                       chunk_size=1, max_concurrent_rpcs=1)
+                self.assertEqual(len(result), 6)
+                self.assertGreater(result.rpcs, 6)  # at least one NOT_FOUND, then a retry
+            for address in (self.server.address, other.address):
+                with fc.Client(address) as direct:
+                    self.assertEqual(direct.object(box.id).id, box.id)
+        finally:
+            other.stop()
+
+    def test_learning_pipeline_example_runs(self):
+        script = os.path.join(EXAMPLES, "learning_pipeline.py")
+        completed = subprocess.run(
+            [sys.executable, script, "--target", self.server.address, "--batches", "2",
+             "--batch-size", "4", "--in-flight", "3", "--max-evaluations", "40"],
+            capture_output=True, text=True, timeout=120, env=os.environ)
+        self.assertEqual(completed.returncode, 0, completed.stderr)
+        self.assertRegex(completed.stdout, r"refined 8/8 candidates in .* candidates/s")
+        self.assertRegex(completed.stdout, r"acceptance rate \d+\.\d %")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
