@@ -4,7 +4,6 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
-#include <regex>
 #include <semaphore>
 #include <set>
 #include <sstream>
@@ -91,12 +90,19 @@ std::string Client::register_robot_files(const std::string& urdf_path,
   request.set_urdf(read_file(urdf_path));
   request.set_hand_spec(read_file(hand_spec_path));
   const std::filesystem::path directory = std::filesystem::path(urdf_path).parent_path();
-  static const std::regex kMeshFilename(R"(<mesh[^>]*filename\s*=\s*\"([^\"]+)\")");
   std::set<std::string> seen;
   const std::string& urdf = request.urdf();
-  for (auto it = std::sregex_iterator(urdf.begin(), urdf.end(), kMeshFilename);
-       it != std::sregex_iterator(); ++it) {
-    const std::string filename = (*it)[1].str();
+  // Every filename="..." attribute inside a <mesh .../> element (a plain scan: URDF meshes have
+  // no nesting, and std::regex trips GCC 12's -Wmaybe-uninitialized under sanitizers).
+  for (std::size_t at = urdf.find("<mesh"); at != std::string::npos; at = urdf.find("<mesh", at + 5)) {
+    const std::size_t end = urdf.find('>', at);
+    const std::size_t attribute = urdf.find("filename", at);
+    if (attribute == std::string::npos || attribute > end) continue;
+    const std::size_t open = urdf.find_first_of("\"'", attribute);
+    if (open == std::string::npos || open > end) continue;
+    const std::size_t close = urdf.find(urdf[open], open + 1);
+    if (close == std::string::npos || close > end) continue;
+    const std::string filename = urdf.substr(open + 1, close - open - 1);
     if (!seen.insert(filename).second) continue;
     std::string relative = filename;
     if (relative.starts_with("package://")) {

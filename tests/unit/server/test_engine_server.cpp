@@ -264,6 +264,24 @@ TEST_F(EngineServer, GarbageMeshAndBadCandidatesBetweenGoodRequestsLeaveTheServe
   EXPECT_TRUE(client.healthy());
 }
 
+TEST_F(EngineServer, RegisteredRobotFilesRefineLikeTheBuiltin) {
+  Client client(client_options());
+  const std::string dir = std::string(FROGGER_ASSETS_DIR) + "/robots/allegro_rh/";
+  const std::string robot_id = client.register_robot_files(dir + "allegro_rh.urdf", dir + "allegro_rh.hand.json");
+  EXPECT_TRUE(robot_id.starts_with("sha256:"));
+  const v1::RobotInfo info = client.get_robot(robot_id);
+  EXPECT_EQ(info.coordinate_names_size(), allegro_->nq());
+  v1::RefineRequest request;
+  request.set_robot_id(robot_id);
+  request.set_object_id("analytic_sphere");
+  *request.mutable_options() = fast_options(4, 15);
+  *request.add_candidates() = sampled_candidates(allegro_, load_builtin_object("analytic_sphere"), 1, 4)[0];
+  const v1::GraspResult registered = client.refine(request).at(0);
+  request.set_robot_id("allegro_rh");
+  const v1::GraspResult builtin = client.refine(request).at(0);
+  for (int k = 0; k < builtin.q_size(); ++k) EXPECT_EQ(registered.q(k), builtin.q(k));
+}
+
 TEST_F(EngineServer, EvaluateAndGenerateUseTheEngine) {
   Client client(client_options());
   v1::RefineRequest refine;
