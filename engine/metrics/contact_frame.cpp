@@ -2,7 +2,7 @@
 
 #include <Eigen/Geometry>
 
-#include "metrics/skew.hpp"
+#include "common/skew.hpp"
 
 namespace frogger {
 

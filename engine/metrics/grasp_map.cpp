@@ -4,7 +4,7 @@
 
 #include "metrics/contact_frame.hpp"
 #include "metrics/contact_input.hpp"
-#include "metrics/skew.hpp"
+#include "common/skew.hpp"
 
 namespace frogger {
 

@@ -5,14 +5,9 @@
 
 #include <Eigen/Core>
 
-namespace frogger {
+#include "common/skew.hpp"
 
-/// [v]×: the matrix with [v]× u = v × u.
-inline Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d S;
-  S << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-  return S;
-}
+namespace frogger {
 
 /// exp([ω]×) (Rodrigues). Below θ = 1e-8 the second-order Taylor terms are exact to
 /// double precision, which avoids dividing by a vanishing angle.
