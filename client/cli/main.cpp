@@ -2,12 +2,19 @@
 
 #include <CLI/CLI.hpp>
 
+#include "evaluate_command.hpp"
 #include "refine_command.hpp"
 #ifdef FROGGER_REMOTE_MODE
 #include "health_command.hpp"
 #include "remote_refine_command.hpp"
 #endif
 #include "robots_command.hpp"
+#ifdef FROGGER_WITH_SIM
+#include "simulate_command.hpp"
+#endif
+#ifdef FROGGER_WITH_RENDER
+#include "render_command.hpp"
+#endif
 #include "usage_error.hpp"
 
 int main(int argc, char** argv) {
@@ -16,6 +23,13 @@ int main(int argc, char** argv) {
   int exit_status = 0;  // set by whichever subcommand runs
   frogger::cli::add_robots_command(app, exit_status);
   frogger::cli::add_refine_command(app, exit_status);
+  frogger::cli::add_evaluate_command(app, exit_status);
+#ifdef FROGGER_WITH_SIM
+  frogger::cli::add_simulate_command(app, exit_status);
+#endif
+#ifdef FROGGER_WITH_RENDER
+  frogger::cli::add_render_command(app, exit_status);
+#endif
 #ifdef FROGGER_REMOTE_MODE
   frogger::cli::add_health_command(app, exit_status);
   frogger::cli::add_remote_refine_command(app, exit_status);

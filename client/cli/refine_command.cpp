@@ -18,6 +18,9 @@
 #include "object_spec.hpp"
 #include "percentiles.hpp"
 #include "refine/trial_loop.hpp"
+#ifdef FROGGER_REMOTE_MODE
+#include "remote_refine_command.hpp"
+#endif
 #include "robot_spec.hpp"
 #include "trial_json.hpp"
 #include "worst_violation.hpp"
@@ -39,6 +42,11 @@ struct RefineCommandOptions {
   double trial_time_limit_s = RefineOptions{}.trial_time_limit_s;
   int max_solves_per_trial = 0;
   double scale = 1.0;
+  int max_evaluations = 0;  // 0: the default (RefineOptions::max_evaluations)
+#ifdef FROGGER_REMOTE_MODE
+  RemoteConnection connection;  // server empty: in-process
+  bool generate = false;        // remote mode: the Generate RPC instead of a Refine batch
+#endif
 };
 
 double mean(const std::vector<double>& values) {
@@ -135,7 +143,31 @@ RefineMethod parse_method(const std::string& name) {
   throw InputError("--method: '" + name + "' is not a method (valid: frogger, wu)");
 }
 
+#ifdef FROGGER_REMOTE_MODE
+int run_remote(const RefineCommandOptions& o) {
+  RemoteRefineOptions remote;
+  remote.connection = o.connection;
+  remote.mode = o.generate ? RemoteMode::kGenerate : RemoteMode::kRefine;
+  remote.robot = o.robot.empty() ? remote.robot : o.robot;
+  remote.urdf = o.urdf;
+  remote.hand = o.hand;
+  remote.object = o.object;
+  remote.scale = o.scale;
+  remote.num_candidates = o.num_trials;
+  remote.seed = o.seed;
+  remote.method = o.method;
+  remote.friction_coefficient = o.friction_coefficient;
+  remote.time_limit_s = o.generate ? o.trial_time_limit_s : 0.0;
+  remote.max_evaluations = o.max_evaluations;
+  remote.json_path = o.json_path;
+  return run_remote_refine(remote);
+}
+#endif
+
 int run_refine(const RefineCommandOptions& o) {
+#ifdef FROGGER_REMOTE_MODE
+  if (!o.connection.server.empty()) return run_remote(o);
+#endif
   try {
     require(!o.robot.empty() || !o.urdf.empty(), "--robot: give a builtin robot name, a hand spec path, or --urdf with --hand");
     const RobotModelPtr robot = o.urdf.empty() ? load_robot_spec(o.robot, "--robot") : load_robot_files(o.urdf, o.hand);
@@ -146,6 +178,7 @@ int run_refine(const RefineCommandOptions& o) {
     options.friction_coefficient = o.friction_coefficient;
     options.trial_time_limit_s = o.trial_time_limit_s;
     options.max_solves_per_trial = o.max_solves_per_trial;
+    if (o.max_evaluations > 0) options.max_evaluations = o.max_evaluations;
     options.seed = o.seed;
     const GraspSetting setting = make_grasp_setting(robot, object, options);
 
@@ -202,11 +235,21 @@ int run_refine(const RefineCommandOptions& o) {
 
 }  // namespace
 
-void add_refine_command(CLI::App& app, int& exit_status) {
+namespace {
+
+void add_trial_command(CLI::App& app, int& exit_status, bool generate) {
   auto options = std::make_shared<RefineCommandOptions>();
-  CLI::App* command = app.add_subcommand(
-      "refine", "Sample and refine grasps in-process: n trials of the sample -> refine loop");
-  command->alias("generate");
+  CLI::App* command =
+      generate ? app.add_subcommand("generate",
+                                    "n trials of the sample -> refine loop in-process; with --server, the "
+                                    "server's Generate RPC streams n feasible grasps")
+               : app.add_subcommand("refine",
+                                    "n trials of the sample -> refine loop in-process; with --server, n "
+                                    "candidates sampled here are refined as one batch on the server");
+#ifdef FROGGER_REMOTE_MODE
+  options->generate = generate;
+  add_remote_options(*command, options->connection, /*server_optional=*/true);
+#endif
   CLI::Option* robot = command->add_option(
       "--robot", options->robot, "Builtin robot (allegro_rh, fr3_allegro_rh, barrett_bh280) or a .hand.json path");
   CLI::Option* urdf = command->add_option("--urdf", options->urdf, "A URDF file (with --hand)")->check(CLI::ExistingFile);
@@ -236,10 +279,20 @@ void add_refine_command(CLI::App& app, int& exit_status) {
   command->add_option("--max-solves", options->max_solves_per_trial, "At most this many solves per trial (0: no limit)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  command->add_option("--max-evaluations", options->max_evaluations, "NLopt maxeval per solve (0: 1000)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   command->add_option("--scale", options->scale, "Multiply every object length by this (e.g. 0.001 for mm meshes)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   command->callback([options, &exit_status] { exit_status = run_refine(*options); });
+}
+
+}  // namespace
+
+void add_refine_command(CLI::App& app, int& exit_status) {
+  add_trial_command(app, exit_status, /*generate=*/false);
+  add_trial_command(app, exit_status, /*generate=*/true);
 }
 
 }  // namespace frogger::cli

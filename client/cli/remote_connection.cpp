@@ -4,8 +4,12 @@
 
 namespace frogger::cli {
 
-void add_remote_options(CLI::App& command, RemoteConnection& connection) {
-  command.add_option("--server", connection.server, "frogger-server address HOST:PORT")->required();
+void add_remote_options(CLI::App& command, RemoteConnection& connection, bool server_optional) {
+  CLI::Option* server = command.add_option(
+      "--server", connection.server,
+      server_optional ? "run remotely on the frogger-server at HOST:PORT (default: in-process)"
+                      : "frogger-server address HOST:PORT");
+  if (!server_optional) server->required();
   command.add_option("--token", connection.token,
                      "bearer token (default: $FROGGER_AUTH_TOKEN when set)");
   command.add_option("--connect-timeout", connection.connect_timeout_s,

@@ -16,8 +16,9 @@ struct RemoteConnection {
   double call_timeout_s = 0.0;  ///< 0: no deadline
 };
 
-/// Adds --server (required), --token, --connect-timeout and --timeout to `command`.
-void add_remote_options(CLI::App& command, RemoteConnection& connection);
+/// Adds --server (required unless `server_optional`), --token, --connect-timeout and --timeout
+/// to `command`.
+void add_remote_options(CLI::App& command, RemoteConnection& connection, bool server_optional = false);
 
 ClientOptions client_options(const RemoteConnection& connection);
 

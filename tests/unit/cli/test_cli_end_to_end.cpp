@@ -94,6 +94,53 @@ TEST(CliRefine, TwoTrialsOnASphereWriteAConsistentReport) {
   fs::remove(json_path);
 }
 
+// `frogger evaluate` re-checks saved grasps from scratch: the same verdict and metrics as the
+// report it reads, and named errors for a malformed file.
+TEST(CliEvaluate, RecheckOfARefineReportAgreesWithIt) {
+  const fs::path report = temp_path("cli_evaluate_input.json");
+  const fs::path checked = temp_path("cli_evaluate_output.json");
+  fs::remove(report);
+  fs::remove(checked);
+  const RunResult refined = run(kFrogger + " refine --robot allegro_rh --object box --n 2 --seed 3" +
+                                " --time-limit 10 --json " + report.string());
+  ASSERT_EQ(refined.exit_status, 0) << refined.output;
+  const RunResult r = run(kFrogger + " evaluate " + report.string() + " --json " + checked.string());
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("in-process"));
+  const nlohmann::json before = read_json(report);
+  const nlohmann::json after = read_json(checked);
+  ASSERT_EQ(after["evaluations"].size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const nlohmann::json& trial = before["trials"][i];
+    const nlohmann::json& evaluation = after["evaluations"][i];
+    EXPECT_EQ(evaluation["feasible"], trial["feasible"]);
+    EXPECT_NEAR(evaluation["l_norm"].get<double>(), trial["l_norm"].get<double>(), 1e-9);
+    EXPECT_EQ(evaluation["first_violated"], trial["first_violated"]);
+  }
+
+  // A grasp with the wrong number of coordinates, and a file that is not a report.
+  nlohmann::json bad = before;
+  bad["trials"][1]["q"].erase(0);
+  const fs::path bad_path = temp_path("cli_evaluate_bad.json");
+  std::ofstream(bad_path) << bad.dump();
+  RunResult e = run(kFrogger + " evaluate " + bad_path.string());
+  EXPECT_EQ(e.exit_status, 2) << e.output;
+  EXPECT_THAT(e.output, HasSubstr("coordinates"));
+  std::ofstream(bad_path, std::ios::trunc) << R"({"robot": "allegro_rh", "object_spec": "box"})";
+  e = run(kFrogger + " evaluate " + bad_path.string());
+  EXPECT_EQ(e.exit_status, 2) << e.output;
+  EXPECT_THAT(e.output, HasSubstr("trials"));
+  bad = before;
+  bad["trials"][0]["R_ref"][0][0] = 7.0;
+  std::ofstream(bad_path, std::ios::trunc) << bad.dump();
+  e = run(kFrogger + " evaluate " + bad_path.string());
+  EXPECT_EQ(e.exit_status, 2) << e.output;
+  EXPECT_THAT(e.output, HasSubstr("trials[0].R_ref"));
+  fs::remove(report);
+  fs::remove(checked);
+  fs::remove(bad_path);
+}
+
 TEST(CliRefine, BadInputExitsWithStatusTwoAndNamesTheOption) {
   struct Case {
     std::string arguments;

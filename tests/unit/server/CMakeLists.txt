@@ -77,3 +77,14 @@ if(TARGET frogger_client)
   set_tests_properties(test_client_package PROPERTIES LABELS integration TIMEOUT 300)
   endif()
 endif()
+
+# The CLI's remote mode (refine/generate/evaluate --server) against the real server.
+if(TARGET frogger_client AND TARGET frogger)
+  frogger_add_test(test_cli_remote
+    SOURCES test_cli_remote.cpp
+    LIBS nlohmann_json::nlohmann_json
+    LABELS integration)
+  target_compile_definitions(test_cli_remote PRIVATE
+    FROGGER_SERVER_BINARY="$<TARGET_FILE:frogger-server>" FROGGER_CLI_BINARY="$<TARGET_FILE:frogger>")
+  add_dependencies(test_cli_remote frogger-server frogger)
+endif()

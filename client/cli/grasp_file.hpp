@@ -1,0 +1,35 @@
+#pragma once
+// Reads the grasps of a result file written by `frogger refine --json` (records under "trials",
+// q relative to each record's R_ref) or by the remote mode (records under "results", q in the
+// canonical form: base rotation vector absolute, i.e. R_ref = I). Shared by the commands that
+// act on saved grasps (evaluate, simulate, render).
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+namespace frogger::cli {
+
+struct SavedGrasp {
+  int index = 0;                                    ///< trial or candidate index in the file
+  Eigen::VectorXd q;                                ///< robot's canonical order
+  Eigen::Matrix3d R_ref = Eigen::Matrix3d::Identity();  ///< chart of q's base rotation
+};
+
+struct GraspFile {
+  std::string robot;        ///< robot name (builtin) as written
+  std::string object_spec;  ///< the --object the grasps were made for
+  double scale = 1.0;
+  std::string method = "frogger";
+  std::vector<SavedGrasp> grasps;
+};
+
+/// Parses `document`; InputError naming `source` and the field for anything missing or malformed.
+GraspFile parse_grasp_file(const nlohmann::json& document, const std::string& source);
+
+/// Reads and parses the file at `path`.
+GraspFile read_grasp_file(const std::string& path);
+
+}  // namespace frogger::cli

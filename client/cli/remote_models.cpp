@@ -1,0 +1,97 @@
+#include "remote_models.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <sstream>
+
+#include <google/protobuf/util/json_util.h>
+
+#include "common/error.hpp"
+#include "object/builtin_objects.hpp"
+#include "object_spec.hpp"
+#include "robot/builtin_robots.hpp"
+
+namespace frogger::cli {
+
+std::string remote_robot_id(Client& client, const std::string& spec) {
+  (void)client;  // built-ins are preloaded on every server
+  const std::vector<std::string> builtins = builtin_robot_names();
+  require(std::find(builtins.begin(), builtins.end(), spec) != builtins.end(),
+          "--robot: remote mode takes a builtin robot name or --urdf with --hand, got '" + spec + "'");
+  return spec;
+}
+
+std::string remote_object_id(Client& client, const std::string& spec, double scale) {
+  require(scale > 0.0, "--scale: must be > 0");
+  const std::vector<std::string> builtins = builtin_object_names();
+  if (std::find(builtins.begin(), builtins.end(), spec) != builtins.end()) {
+    require(scale == 1.0, "--scale: builtin objects are not scaled");
+    return spec;
+  }
+  if (std::filesystem::exists(spec)) return client.register_object_file(spec, scale);
+  require(looks_like_primitive_spec(spec),
+          "--object: '" + spec + "' is neither a builtin name, a file nor a primitive spec");
+  (void)parse_primitive_spec(spec, "--object");  // validated here; the server builds its own
+  const auto colon = spec.find(':');
+  const std::string shape = spec.substr(0, colon);
+  std::vector<double> n;
+  std::stringstream rest(spec.substr(colon + 1));
+  for (std::string token; std::getline(rest, token, ',');) n.push_back(scale * std::stod(token));
+  v1::RegisterObjectRequest request;
+  v1::Primitive* p = request.mutable_primitive();
+  if (shape == "sphere") p->mutable_sphere()->set_radius(n.at(0));
+  if (shape == "box") {
+    p->mutable_box()->mutable_size()->set_x(n.at(0));
+    p->mutable_box()->mutable_size()->set_y(n.at(1));
+    p->mutable_box()->mutable_size()->set_z(n.at(2));
+  }
+  if (shape == "cylinder") {
+    p->mutable_cylinder()->set_radius(n.at(0));
+    p->mutable_cylinder()->set_length(n.at(1));
+  }
+  if (shape == "capsule") {
+    p->mutable_capsule()->set_radius(n.at(0));
+    p->mutable_capsule()->set_length(n.at(1));
+  }
+  if (shape == "ellipsoid") {
+    p->mutable_ellipsoid()->mutable_semi_axes()->set_x(n.at(0));
+    p->mutable_ellipsoid()->mutable_semi_axes()->set_y(n.at(1));
+    p->mutable_ellipsoid()->mutable_semi_axes()->set_z(n.at(2));
+  }
+  return client.register_object(request);
+}
+
+void fill_pose(const Eigen::Isometry3d& X, v1::Pose* pose) {
+  pose->mutable_position()->set_x(X.translation().x());
+  pose->mutable_position()->set_y(X.translation().y());
+  pose->mutable_position()->set_z(X.translation().z());
+  const Eigen::Quaterniond q(X.rotation());
+  pose->mutable_orientation()->set_w(q.w());
+  pose->mutable_orientation()->set_x(q.x());
+  pose->mutable_orientation()->set_y(q.y());
+  pose->mutable_orientation()->set_z(q.z());
+}
+
+std::vector<double> canonical_q(const RobotModel& robot, const Eigen::VectorXd& q_chart, const Eigen::Matrix3d& R_ref) {
+  Eigen::VectorXd q = q_chart;
+  if (robot.has_floating_base()) {
+    const Eigen::Vector3d omega = q.segment<3>(3);
+    const double angle = omega.norm();
+    const Eigen::Matrix3d R_chart =
+        angle > 0.0 ? Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix() : Eigen::Matrix3d::Identity();
+    const Eigen::AngleAxisd R_WB(R_chart * R_ref);
+    q.segment<3>(3) = R_WB.angle() * R_WB.axis();
+  }
+  return {q.data(), q.data() + q.size()};
+}
+
+nlohmann::json grasp_result_json(const v1::GraspResult& result) {
+  std::string text;
+  google::protobuf::util::JsonPrintOptions print_options;
+  print_options.preserve_proto_field_names = true;
+  print_options.always_print_primitive_fields = true;
+  (void)google::protobuf::util::MessageToJsonString(result, &text, print_options);
+  return nlohmann::json::parse(text);
+}
+
+}  // namespace frogger::cli

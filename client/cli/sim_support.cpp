@@ -1,0 +1,174 @@
+#include "sim_support.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <utility>
+
+#include "common/error.hpp"
+#include "object_spec.hpp"
+#include "robot_spec.hpp"
+#include "trial_json.hpp"
+
+namespace frogger::cli {
+namespace {
+
+nlohmann::json finite_or_null(double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(); }
+
+const nlohmann::json& field(const nlohmann::json& object, const std::string& key, const std::string& where) {
+  require(object.is_object() && object.contains(key), where + ": missing field '" + key + "'");
+  return object.at(key);
+}
+
+Eigen::VectorXd vector_field(const nlohmann::json& value, const std::string& where) {
+  require(value.is_array(), where + ": not an array of numbers");
+  Eigen::VectorXd v(static_cast<Eigen::Index>(value.size()));
+  for (size_t i = 0; i < value.size(); ++i) {
+    require(value[i].is_number(), where + ": entry " + std::to_string(i) + " is not a number");
+    v[static_cast<Eigen::Index>(i)] = value[i].get<double>();
+  }
+  return v;
+}
+
+Eigen::Vector3d point_field(const nlohmann::json& value, const std::string& where) {
+  const Eigen::VectorXd v = vector_field(value, where);
+  require(v.size() == 3, where + ": needs 3 numbers");
+  return v;
+}
+
+}  // namespace
+
+ObjectCollisionGeometry sim_object_geometry(const std::string& spec, const ObjectModel& object, double scale) {
+  std::vector<std::vector<Eigen::Vector3d>> pieces;
+  std::error_code error;
+  if (object.primitive() == nullptr && std::filesystem::is_regular_file(spec, error)) {
+    const std::filesystem::path directory = find_convex_pieces_directory(spec);
+    if (!directory.empty()) pieces = load_convex_pieces(directory, scale);
+  }
+  return object_collision_geometry(object, std::move(pieces));
+}
+
+SimSceneSpec grasp_scene_spec(RobotModelPtr robot, std::shared_ptr<const ObjectModel> object,
+                              ObjectCollisionGeometry geometry, const Eigen::Isometry3d& X_WO,
+                              const Eigen::VectorXd& q, const Eigen::Matrix3d& R_ref, const SimOptions& options) {
+  SimSceneSpec spec;
+  spec.table = !robot->has_floating_base();
+  spec.robot = std::move(robot);
+  spec.object = std::move(object);
+  spec.object_geometry = std::move(geometry);
+  spec.X_WO = X_WO;
+  spec.q = q;
+  spec.R_ref = R_ref;
+  spec.options = options;
+  return spec;
+}
+
+nlohmann::json simulation_json(const GraspSimulationResult& r) {
+  nlohmann::json episodes = nlohmann::json::array();
+  for (const GravityEpisodeResult& e : r.gravity_episodes) {
+    episodes.push_back({{"direction", {e.direction.x(), e.direction.y(), e.direction.z()}},
+                        {"success", e.success},
+                        {"max_drift_m", finite_or_null(e.max_drift_m)}});
+  }
+  const ShakyPickupResult& s = r.shaky_pickup;
+  return {{"shaky_pickup",
+           {{"success", s.success},
+            {"max_translation_m", finite_or_null(s.max_translation_m)},
+            {"max_rotation_rad", finite_or_null(s.max_rotation_rad)},
+            {"failed_phase", s.failed_phase},
+            {"failure_time_s", s.failure_time_s}}},
+          {"gravity",
+           {{"success", r.gravity_success}, {"successes", r.gravity_successes}, {"episodes", std::move(episodes)}}},
+          {"fingertips_in_contact", r.fingertips_in_contact},
+          {"squeeze_drift_m", finite_or_null(r.squeeze_drift_m)},
+          {"warnings", r.warnings},
+          {"simulated_time_s", r.simulated_time_s},
+          {"wall_time_s", r.wall_time_s}};
+}
+
+nlohmann::json sim_options_json(const SimOptions& o) {
+  return {{"timestep_s", o.timestep_s},
+          {"friction_coefficient", o.friction_coefficient},
+          {"contact_dimension", o.contact_dimension},
+          {"elliptic_cones", o.elliptic_cones},
+          {"impratio", o.impratio},
+          {"object_density", o.object_density},
+          {"link_density", o.link_density},
+          {"joint_stiffness", o.joint_stiffness},
+          {"joint_damping", o.joint_damping},
+          {"joint_armature", o.joint_armature},
+          {"joint_torque_limit", o.joint_torque_limit},
+          {"squeeze_depth_m", o.squeeze_depth_m},
+          {"squeeze_time_s", o.squeeze_time_s},
+          {"settle_time_s", o.settle_time_s},
+          {"gravity", o.gravity},
+          {"lift_height_m", o.lift_height_m},
+          {"lift_time_s", o.lift_time_s},
+          {"hold_time_s", o.hold_time_s},
+          {"shake_translation_m", o.shake_translation_m},
+          {"shake_rotation_rad", o.shake_rotation_rad},
+          {"shake_frequency_hz", o.shake_frequency_hz},
+          {"shake_time_s", o.shake_time_s},
+          {"max_translation_m", o.max_translation_m},
+          {"max_rotation_rad", o.max_rotation_rad},
+          {"gravity_test_time_s", o.gravity_test_time_s},
+          {"gravity_test_max_drift_m", o.gravity_test_max_drift_m},
+          {"seed", o.seed}};
+}
+
+SavedResults load_saved_results(const std::string& path, const std::string& robot_override) {
+  std::ifstream stream(path);
+  require(stream.good(), path + ": cannot read the results file");
+  std::ostringstream text;
+  text << stream.rdbuf();
+  const nlohmann::json document = parse_json_text(text.str(), path);
+  SavedResults saved;
+  try {
+    const std::string robot = robot_override.empty() ? field(document, "robot", path).get<std::string>() : robot_override;
+    saved.robot = load_robot_spec(robot, path + ": robot");
+    saved.object_spec = field(document, "object_spec", path).get<std::string>();
+    const nlohmann::json& options = field(document, "options", path);
+    saved.scale = options.value("scale", 1.0);
+    saved.object = load_object_spec(saved.object_spec, saved.scale, path + ": object_spec");
+    const nlohmann::json& pose = field(document, "X_WO", path);
+    const Eigen::Vector3d p_WO = point_field(field(pose, "p_WO", path + ": X_WO"), path + ": X_WO.p_WO");
+    const Eigen::VectorXd q_WO = vector_field(field(pose, "q_WO_wxyz", path + ": X_WO"), path + ": X_WO.q_WO_wxyz");
+    require(q_WO.size() == 4 && q_WO.norm() > 0.0, path + ": X_WO.q_WO_wxyz: needs a non-zero quaternion");
+    saved.X_WO.translation() = p_WO;
+    saved.X_WO.linear() = Eigen::Quaterniond(q_WO[0], q_WO[1], q_WO[2], q_WO[3]).normalized().toRotationMatrix();
+    const nlohmann::json& trials = field(document, "trials", path);
+    require(trials.is_array(), path + ": trials: not an array");
+    for (size_t i = 0; i < trials.size(); ++i) {
+      const std::string where = path + ": trials[" + std::to_string(i) + "]";
+      const nlohmann::json& t = trials[i];
+      SavedGrasp grasp;
+      grasp.trial = t.value("trial", static_cast<int>(i));
+      grasp.feasible = field(t, "feasible", where).get<bool>();
+      grasp.q = vector_field(field(t, "q", where), where + ".q");
+      require(grasp.q.size() == saved.robot->nq(), where + ".q: has " + std::to_string(grasp.q.size()) +
+                                                       " entries, robot '" + saved.robot->name() + "' has nq = " +
+                                                       std::to_string(saved.robot->nq()));
+      const nlohmann::json& rows = field(t, "R_ref", where);
+      require(rows.is_array() && rows.size() == 3, where + ".R_ref: needs 3 rows");
+      for (int r = 0; r < 3; ++r) {
+        grasp.R_ref.row(r) = point_field(rows[static_cast<size_t>(r)], where + ".R_ref").transpose();
+      }
+      if (t.contains("l_norm") && t["l_norm"].is_number()) grasp.l_norm = t["l_norm"].get<double>();
+      if (t.contains("contacts") && t["contacts"].is_array()) {
+        const nlohmann::json& contacts = t["contacts"];
+        grasp.contact_points_O.resize(3, static_cast<Eigen::Index>(contacts.size()));
+        grasp.contact_normals_O.resize(3, static_cast<Eigen::Index>(contacts.size()));
+        for (size_t k = 0; k < contacts.size(); ++k) {
+          grasp.contact_points_O.col(static_cast<Eigen::Index>(k)) = point_field(field(contacts[k], "p_O", where), where + ".contacts.p_O");
+          grasp.contact_normals_O.col(static_cast<Eigen::Index>(k)) = point_field(field(contacts[k], "n_O", where), where + ".contacts.n_O");
+        }
+      }
+      saved.grasps.push_back(std::move(grasp));
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path + ": unexpected content (" + e.what() + ")");
+  }
+  return saved;
+}
+
+}  // namespace frogger::cli

@@ -1,0 +1,63 @@
+#pragma once
+// What `frogger simulate`, `frogger render` and frogger-bench share for the physics check:
+// the object's collision geometry from its spec, simulation of one refined grasp, JSON of
+// the outcome, and the grasps saved by `frogger refine --json`.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "object/object_model.hpp"
+#include "robot/robot_model.hpp"
+#include "sim/grasp_simulation.hpp"
+
+namespace frogger::cli {
+
+/// Collision geometry of an object given by `spec` (see object_spec.hpp): a mesh file with a
+/// collisions/ directory beside it uses those convex pieces (lengths × scale); everything
+/// else as object_collision_geometry() decides.
+ObjectCollisionGeometry sim_object_geometry(const std::string& spec, const ObjectModel& object, double scale);
+
+/// The scene of one grasp: the robot at q (chart R_ref), the object at X_WO, the table for
+/// a fixed-base robot.
+SimSceneSpec grasp_scene_spec(RobotModelPtr robot, std::shared_ptr<const ObjectModel> object,
+                              ObjectCollisionGeometry geometry, const Eigen::Isometry3d& X_WO,
+                              const Eigen::VectorXd& q, const Eigen::Matrix3d& R_ref, const SimOptions& options);
+
+/// {"shaky_pickup": {success, max_translation_m, max_rotation_rad, failed_phase,
+/// failure_time_s}, "gravity": {success, successes, episodes: [{direction, success,
+/// max_drift_m}]}, fingertips_in_contact, squeeze_drift_m, warnings, simulated_time_s,
+/// wall_time_s}.
+nlohmann::json simulation_json(const GraspSimulationResult& result);
+
+/// The options that define the protocol, for reports.
+nlohmann::json sim_options_json(const SimOptions& options);
+
+/// One grasp read back from a results file.
+struct SavedGrasp {
+  int trial = 0;
+  bool feasible = false;
+  Eigen::VectorXd q;
+  Eigen::Matrix3d R_ref = Eigen::Matrix3d::Identity();
+  double l_norm = 0.0;
+  Eigen::Matrix3Xd contact_points_O;   ///< 3 × nc
+  Eigen::Matrix3Xd contact_normals_O;  ///< inward, 3 × nc
+};
+
+/// What `frogger refine --json` wrote: the robot (builtin name or hand spec path as recorded,
+/// or `robot_override` when given), the object rebuilt from its spec and scale, X_WO, trials.
+struct SavedResults {
+  RobotModelPtr robot;
+  std::string object_spec;
+  double scale = 1.0;
+  std::shared_ptr<const ObjectModel> object;
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  std::vector<SavedGrasp> grasps;
+};
+
+/// InputError naming the file and the field for anything missing or malformed.
+SavedResults load_saved_results(const std::string& path, const std::string& robot_override = "");
+
+}  // namespace frogger::cli

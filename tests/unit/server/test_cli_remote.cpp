@@ -1,0 +1,133 @@
+// The `frogger` CLI's remote mode against the real frogger-server: refine --server (a batch),
+// generate --server (the Generate RPC), evaluate --server (the Evaluate RPC, which must agree
+// with the in-process check of the same file), and its exit statuses. Label: integration.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "server_process.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using frogger::testing::ServerProcess;
+
+struct RunResult {
+  int exit_status = -1;
+  std::string output;  ///< stdout and stderr together
+};
+
+RunResult run(const std::string& arguments) {
+  RunResult result;
+  FILE* pipe = popen((std::string(FROGGER_CLI_BINARY) + " " + arguments + " 2>&1").c_str(), "r");
+  if (pipe == nullptr) return result;
+  std::array<char, 4096> buffer{};
+  while (std::fgets(buffer.data(), static_cast<int>(buffer.size()), pipe) != nullptr) result.output += buffer.data();
+  const int status = pclose(pipe);
+  result.exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+nlohmann::json read_json(const fs::path& path) {
+  std::ifstream stream(path);
+  return nlohmann::json::parse(stream);
+}
+
+fs::path temp_path(const std::string& name) { return fs::path(::testing::TempDir()) / name; }
+
+class CliRemote : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    server_ = new ServerProcess({"--address", "127.0.0.1:0", "--metrics-address", "off", "--threads", "2",
+                                 "--log-level", "error", "--drain-timeout", "10"});
+  }
+  static void TearDownTestSuite() {
+    delete server_;
+    server_ = nullptr;
+  }
+  static std::string server() { return " --server " + server_->target(); }
+  static ServerProcess* server_;
+};
+ServerProcess* CliRemote::server_ = nullptr;
+
+TEST_F(CliRemote, RefineBatchThenEvaluateRemotelyAgreesWithInProcess) {
+  ASSERT_FALSE(server_->target().empty());
+  const fs::path refined = temp_path("cli_remote_refined.json");
+  const RunResult r = run("refine --robot allegro_rh --object box --n 4 --seed 1 --json " + refined.string() + server());
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("summary: feasible"));
+  const nlohmann::json batch = read_json(refined);
+  ASSERT_EQ(batch["results"].size(), 4u);
+  EXPECT_EQ(batch["mode"], "refine");
+  int feasible = 0;
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(batch["results"][i]["candidate_index"].get<int>(), static_cast<int>(i));
+    EXPECT_EQ(batch["results"][i]["q"].size(), 22u);
+    feasible += batch["results"][i]["feasible"].get<bool>() ? 1 : 0;
+  }
+  EXPECT_GE(feasible, 1) << r.output;
+
+  const fs::path remote = temp_path("cli_remote_eval_remote.json");
+  const fs::path local = temp_path("cli_remote_eval_local.json");
+  const RunResult e_remote = run("evaluate " + refined.string() + " --json " + remote.string() + server());
+  ASSERT_EQ(e_remote.exit_status, 0) << e_remote.output;
+  EXPECT_THAT(e_remote.output, HasSubstr("on the server"));
+  const RunResult e_local = run("evaluate " + refined.string() + " --json " + local.string());
+  ASSERT_EQ(e_local.exit_status, 0) << e_local.output;
+  const nlohmann::json a = read_json(remote)["evaluations"];
+  const nlohmann::json b = read_json(local)["evaluations"];
+  ASSERT_EQ(a.size(), 4u);
+  ASSERT_EQ(b.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    SCOPED_TRACE(i);
+    // The server's own verdict in the batch, its Evaluate, and the in-process check agree.
+    EXPECT_EQ(a[i]["feasible"], batch["results"][i]["feasible"]);
+    EXPECT_EQ(a[i]["feasible"], b[i]["feasible"]);
+    EXPECT_NEAR(a[i]["normalized_min_weight"].get<double>(), b[i]["l_norm"].get<double>(), 1e-9);
+    EXPECT_NEAR(a[i]["normalized_min_weight"].get<double>(),
+                batch["results"][i]["normalized_min_weight"].get<double>(), 1e-9);
+  }
+  fs::remove(refined);
+  fs::remove(remote);
+  fs::remove(local);
+}
+
+TEST_F(CliRemote, GenerateStreamsTheRequestedFeasibleGrasps) {
+  const fs::path out = temp_path("cli_remote_generate.json");
+  const RunResult r =
+      run("generate --robot allegro_rh --object analytic_sphere --n 2 --seed 0 --time-limit 30 --json " +
+          out.string() + server());
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  const nlohmann::json doc = read_json(out);
+  EXPECT_EQ(doc["mode"], "generate");
+  ASSERT_EQ(doc["results"].size(), 2u) << r.output;
+  for (const nlohmann::json& result : doc["results"]) {
+    EXPECT_TRUE(result["feasible"].get<bool>());
+    EXPECT_GE(result["normalized_min_weight"].get<double>(), 0.3 - 1e-5);
+  }
+  fs::remove(out);
+}
+
+TEST_F(CliRemote, ServerAndInputErrorsHaveTheirExitStatus) {
+  RunResult r = run("refine --robot allegro_rh --object no_such_object --n 1" + server());
+  EXPECT_EQ(r.exit_status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("--object"));
+  r = run("refine --robot /no/such/robot.hand.json --object box --n 1" + server());
+  EXPECT_EQ(r.exit_status, 2) << r.output;
+  // Nothing listens on port 1: a server error after the connection timeout.
+  r = run("refine --robot allegro_rh --object box --n 1 --server 127.0.0.1:1 --connect-timeout 0.5");
+  EXPECT_EQ(r.exit_status, 1) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("server error"));
+}
+
+}  // namespace
