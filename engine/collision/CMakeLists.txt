@@ -4,6 +4,8 @@ add_library(frogger_collision STATIC
   collision_evaluator.cpp
   collision_pair.cpp
   collision_scene.cpp
+  convex_support.cpp
+  gjk_distance.cpp
   lowest_point.cpp
   object_geometry.cpp
   shape_sampling.cpp

@@ -8,6 +8,7 @@
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
 
+#include "collision/gjk_distance.hpp"
 #include "collision/lowest_point.hpp"
 #include "collision/shape_sampling.hpp"
 #include "collision/sphere_cover.hpp"
@@ -71,7 +72,7 @@ CollisionEvaluator::CollisionEvaluator(std::shared_ptr<const CollisionScene> sce
   aabb_upper_W_.resize(num_shapes, Eigen::Vector3d::Zero());
   J_a_.setZero(3, nq);
   J_b_.setZero(3, nq);
-  distance_request_ = fcl::DistanceRequestd(true, false, 0.0, 0.0, 1e-8, fcl::GST_LIBCCD);
+  distance_request_ = fcl::DistanceRequestd(true, false, 0.0, 0.0, 1e-8, fcl::GST_INDEP);
   collision_request_ = fcl::CollisionRequestd(1, true);
   collision_result_.clear();
 }
@@ -101,11 +102,45 @@ void CollisionEvaluator::update_shape_poses(const KinematicsData& kin) {
 // capsule routines, libccd MPR otherwise) gives the depth, normal and contact point. FCL 0.7's
 // EPA signed distance is not used: it aborts on an internal assertion for some overlapping
 // configurations of the Allegro links (seen in test_collision_hand).
-double CollisionEvaluator::convex_distance(const fcl::CollisionGeometryd* geometry_a,
-                                           const Eigen::Isometry3d& X_WA,
+double CollisionEvaluator::convex_distance(const ConvexSupport& support_a,
+                                           const fcl::CollisionGeometryd* geometry_a,
+                                           const Eigen::Isometry3d& X_WA, const ConvexSupport& support_b,
                                            const fcl::CollisionGeometryd* geometry_b,
                                            const Eigen::Isometry3d& X_WB, Eigen::Vector3d& p_WA,
                                            Eigen::Vector3d& p_WB) {
+  const GjkDistance gjk = gjk_distance(support_a, X_WA, support_b, X_WB);
+  if (gjk.separated_cores) {
+    p_WA = gjk.p_WA;
+    p_WB = gjk.p_WB;
+    return gjk.distance;
+  }
+  return fcl_convex_distance(geometry_a, X_WA, geometry_b, X_WB, p_WA, p_WB);
+}
+
+double CollisionEvaluator::checked_convex_distance(const ShapeCollisionData& a, const Eigen::Isometry3d& X_WA,
+                                                   const ConvexSupport& support_b,
+                                                   const fcl::CollisionGeometryd* geometry_b,
+                                                   const Eigen::Isometry3d& X_WB) {
+  Eigen::Vector3d p_WA, p_WB;
+  double value = kInfinity;
+  // FCL 0.7's libccd GJK returns box–box distances centimetres too large in some Allegro
+  // finger configurations, its own GJK is ~1e-4 m loose on cylinders (both found against our
+  // GJK and a brute-force sampling of the surfaces, test_collision_hand).
+  for (const fcl::GJKSolverType solver : {fcl::GST_LIBCCD, fcl::GST_INDEP}) {
+    distance_request_.gjk_solver_type = solver;
+    value = std::min(value, fcl_convex_distance(a.shape->geometry.get(), X_WA, geometry_b, X_WB, p_WA, p_WB));
+  }
+  distance_request_.gjk_solver_type = fcl::GST_INDEP;
+  const GjkDistance gjk = gjk_distance(a.support, X_WA, support_b, X_WB);
+  if (gjk.separated_cores) value = std::min(value, gjk.distance);
+  return value;
+}
+
+double CollisionEvaluator::fcl_convex_distance(const fcl::CollisionGeometryd* geometry_a,
+                                               const Eigen::Isometry3d& X_WA,
+                                               const fcl::CollisionGeometryd* geometry_b,
+                                               const Eigen::Isometry3d& X_WB, Eigen::Vector3d& p_WA,
+                                               Eigen::Vector3d& p_WB) {
   const fcl::Transform3d tf_a = to_fcl(X_WA), tf_b = to_fcl(X_WB);
   distance_request_.enable_signed_distance = false;
   distance_result_.clear();
@@ -206,8 +241,8 @@ void CollisionEvaluator::shape_object_distance(int shape, double cutoff, ShapeDi
     return;
   }
   const Eigen::Isometry3d& X_WG = X_WG_[static_cast<size_t>(shape)];
-  out.phi = convex_distance(data.shape->geometry.get(), X_WG, scene.object_geometry().get(),
-                            scene.X_WO(), out.p_WA, out.p_WB);
+  out.phi = convex_distance(data.support, data.shape->geometry.get(), X_WG, scene.object_support(),
+                            scene.object_geometry().get(), scene.X_WO(), out.p_WA, out.p_WB);
   set_normal_from_witnesses(out);
 }
 
@@ -262,9 +297,9 @@ void CollisionEvaluator::evaluate(const KinematicsData& kin, Eigen::Ref<Eigen::V
                 continue;
               }
               ShapeDistance d;
-              d.phi = convex_distance(scene.shapes()[ua].shape->geometry.get(), X_WG_[ua],
-                                      scene.shapes()[ub].shape->geometry.get(), X_WG_[ub], d.p_WA,
-                                      d.p_WB);
+              d.phi = convex_distance(scene.shapes()[ua].support, scene.shapes()[ua].shape->geometry.get(),
+                                      X_WG_[ua], scene.shapes()[ub].support,
+                                      scene.shapes()[ub].shape->geometry.get(), X_WG_[ub], d.p_WA, d.p_WB);
               d.shape_a = sa;
               d.shape_b = sb;
               set_normal_from_witnesses(d);
@@ -351,10 +386,9 @@ void CollisionEvaluator::exact_signed_distances(const KinematicsData& kin,
           const auto [first_b, last_b] = scene.link_shape_range(pair.link_b);
           for (int sb = first_b; sb < last_b; ++sb) {
             const size_t ub = static_cast<size_t>(sb);
-            Eigen::Vector3d a, b;
-            value = std::min(value, convex_distance(data.shape->geometry.get(), X_WG_[ua],
-                                                    scene.shapes()[ub].shape->geometry.get(),
-                                                    X_WG_[ub], a, b));
+            value = std::min(value, checked_convex_distance(data, X_WG_[ua], scene.shapes()[ub].support,
+                                                            scene.shapes()[ub].shape->geometry.get(),
+                                                            X_WG_[ub]));
           }
           break;
         }
@@ -369,10 +403,8 @@ void CollisionEvaluator::exact_signed_distances(const KinematicsData& kin,
             break;
           }
           if (!scene.object_is_mesh()) {
-            Eigen::Vector3d a, b;
-            value = std::min(value, convex_distance(data.shape->geometry.get(), X_WG_[ua],
-                                                    scene.object_geometry().get(), scene.X_WO(),
-                                                    a, b));
+            value = std::min(value, checked_convex_distance(data, X_WG_[ua], scene.object_support(),
+                                                            scene.object_geometry().get(), scene.X_WO()));
             break;
           }
           // Mesh object: collide() on the full mesh decides overlap; apart, the BVH distance
@@ -392,7 +424,7 @@ void CollisionEvaluator::exact_signed_distances(const KinematicsData& kin,
             value = std::min(value, std::min({d.phi, -depth, kTouchingOverlap}));
             break;
           }
-          fcl::DistanceRequestd distance_request(true, false, 0.0, 0.0, 1e-8, fcl::GST_LIBCCD);
+          fcl::DistanceRequestd distance_request(true, false, 0.0, 0.0, 1e-8, fcl::GST_INDEP);
           fcl::DistanceResultd distance_result;
           fcl::distance(scene.object_geometry().get(), to_fcl(scene.X_WO()),
                         data.shape->geometry.get(), to_fcl(X_WG_[ua]), distance_request,

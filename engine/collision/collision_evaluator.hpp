@@ -63,8 +63,21 @@ class CollisionEvaluator {
 
  private:
   void update_shape_poses(const KinematicsData& kin);
-  /// FCL GJK/EPA signed distance of two convex geometries; witness points in W.
-  double convex_distance(const fcl::CollisionGeometryd* geometry_a, const Eigen::Isometry3d& X_WA,
+  /// FCL signed distance of two convex geometries (GJK apart, collide() depth overlapping);
+  /// witness points in W. The validation's path, independent of the solver's.
+  double fcl_convex_distance(const fcl::CollisionGeometryd* geometry_a, const Eigen::Isometry3d& X_WA,
+                             const fcl::CollisionGeometryd* geometry_b, const Eigen::Isometry3d& X_WB,
+                             Eigen::Vector3d& p_WA, Eigen::Vector3d& p_WB);
+  /// The exact check's path: the smallest of three distance computations — FCL's libccd GJK,
+  /// FCL's own GJK and ours — each an upper bound whenever its witness points are right, so
+  /// one method's error (FCL's libccd box–box, FCL's GJK on cylinders) cannot hide a violation.
+  double checked_convex_distance(const ShapeCollisionData& a, const Eigen::Isometry3d& X_WA,
+                                 const ConvexSupport& support_b, const fcl::CollisionGeometryd* geometry_b,
+                                 const Eigen::Isometry3d& X_WB);
+  /// The solver's path: our GJK on the support mappings (exact, allocation-free) and FCL only
+  /// when the cores overlap.
+  double convex_distance(const ConvexSupport& support_a, const fcl::CollisionGeometryd* geometry_a,
+                         const Eigen::Isometry3d& X_WA, const ConvexSupport& support_b,
                          const fcl::CollisionGeometryd* geometry_b, const Eigen::Isometry3d& X_WB,
                          Eigen::Vector3d& p_WA, Eigen::Vector3d& p_WB);
   /// Sphere shape vs object: s(centre) − r, exact.

@@ -59,6 +59,7 @@ CollisionScene::CollisionScene(RobotModelPtr robot, std::shared_ptr<const Object
       data.aabb_center_G = 0.5 * (box.min_ + box.max_);
       data.aabb_half_extents_G = 0.5 * (box.max_ - box.min_);
       data.surface_samples_G = sample_shape_surface(shape, kSampleSpacing, kMaxSampleDivisions);
+      data.support = convex_support(shape);
       shapes_.push_back(std::move(data));
     }
     link_shape_ranges_[l] = {first, static_cast<int>(shapes_.size())};
@@ -82,6 +83,7 @@ CollisionScene::CollisionScene(RobotModelPtr robot, std::shared_ptr<const Object
     }
     object_geometry_ = make_object_geometry(*object_);
     object_is_mesh_ = object_->primitive() == nullptr;
+    if (!object_is_mesh_) object_support_ = convex_support(*object_->primitive());
     if (object_is_mesh_) {
       for (ShapeCollisionData& data : shapes_) {
         if (data.shape->type == ShapeType::kSphere) continue;  // queried exactly

@@ -13,6 +13,7 @@
 
 #include "collision/collision_pair.hpp"
 #include "collision/collision_settings.hpp"
+#include "collision/convex_support.hpp"
 #include "collision/sphere_cover.hpp"
 #include "object/object_model.hpp"
 #include "robot/robot_model.hpp"
@@ -29,6 +30,8 @@ struct ShapeCollisionData {
   /// Points on the shape's surface in G (vertices, edge and face points, ~4 mm apart), for
   /// diagnostics; evaluate() queries sphere_cover instead.
   std::vector<Eigen::Vector3d> surface_samples_G;
+  /// Support mapping of the shape in G, for GJK (gjk_distance.hpp).
+  ConvexSupport support;
   /// Conservative sphere cover of the shape (built only when the object is a mesh): what
   /// CollisionEvaluator::evaluate() queries against the mesh SDF instead of FCL.
   SphereCover sphere_cover;
@@ -70,6 +73,8 @@ class CollisionScene {
   /// Largest bulge of the shapes' sphere covers (m, 0 without a mesh object): how much lower
   /// than the true distance evaluate() may report a non-sphere shape vs a mesh object.
   double max_cover_bulge() const { return max_cover_bulge_; }
+  /// Support mapping of a primitive object in O (GJK); meaningless for a mesh object.
+  const ConvexSupport& object_support() const { return object_support_; }
   /// True when the object is a mesh (object_geometry() is a BVH), false for primitives.
   bool object_is_mesh() const { return object_is_mesh_; }
   /// World-frame bounding box of the object (m).
@@ -86,6 +91,7 @@ class CollisionScene {
   std::vector<ShapeCollisionData> shapes_;
   std::vector<std::pair<int, int>> link_shape_ranges_;
   std::shared_ptr<fcl::CollisionGeometryd> object_geometry_;
+  ConvexSupport object_support_;
   bool object_is_mesh_ = false;
   double max_cover_bulge_ = 0.0;
   Eigen::Vector3d object_aabb_lower_W_ = Eigen::Vector3d::Zero();
