@@ -43,6 +43,13 @@ find_package(spdlog REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(NLopt REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
+# MuJoCo (Debian's libmujoco-dev) is optional: without it the physics check of grasps
+# (engine/sim, `frogger simulate|render`, the bench's pick-success columns) is left out.
+find_package(mujoco QUIET)
+option(FROGGER_WITH_MUJOCO "Build the MuJoCo physics check and renderer (engine/sim)" ${mujoco_FOUND})
+if(FROGGER_WITH_MUJOCO)
+  find_package(mujoco REQUIRED)
+endif()
 
 set(FROGGER_ASSETS_DIR "${PROJECT_SOURCE_DIR}/assets")
 # ../shared is optional: tests that use it skip when it is absent.

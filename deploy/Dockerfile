@@ -34,7 +34,8 @@ RUN cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release \
 FROM debian:bookworm-slim AS runtime
 
 # runtime-packages: one per shared library of frogger-server and frogger (the list the deploy
-# test compares with ldd); their dependencies come with them.
+# test compares with ldd); their dependencies come with them. MuJoCo, OSMesa and libpng are the
+# CLI's `simulate` and `render` (engine/sim).
 RUN apt-get update \
     && apt-get install -y --no-install-recommends \
         libgrpc++1.51 \
@@ -52,6 +53,9 @@ RUN apt-get update \
         libspdlog1.10 \
         libfmt9 \
         libcpp-httplib0.11 \
+        libmujoco2.2.2 \
+        libosmesa6 \
+        libpng16-16 \
         libstdc++6 \
         libgcc-s1 \
         libc6 \

@@ -15,3 +15,8 @@ foreach(module IN LISTS FROGGER_ENGINE_MODULES)
     target_link_libraries(frogger_engine INTERFACE frogger_${module})
   endif()
 endforeach()
+
+# Optional, outside frogger_engine: only what asks for frogger_sim depends on MuJoCo.
+if(FROGGER_WITH_MUJOCO)
+  add_subdirectory(sim)
+endif()

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "common/error.hpp"
+#include "sim/grasp_gltf_export.hpp"
 #include "sim/grasp_renderer.hpp"
 #include "sim_support.hpp"
 
@@ -15,6 +16,7 @@ namespace {
 struct RenderCommandOptions {
   std::string results_path;
   std::string png_path;
+  std::string glb_path;
   std::string robot;
   int trial = -1;
   int width = 480;
@@ -52,10 +54,15 @@ int run_render(const RenderCommandOptions& o) {
     options.view_width = o.width;
     options.view_height = o.height;
     options.columns = o.columns;
-    write_png(render_grasp(scene, *data, points_W, normals_W, options), o.png_path);
+    require(!o.png_path.empty() || !o.glb_path.empty(), "--png / --glb: give at least one output");
+    if (!o.png_path.empty()) write_png(render_grasp(scene, *data, points_W, normals_W, options), o.png_path);
+    if (!o.glb_path.empty()) {
+      export_grasp_gltf(*saved.robot, grasp->q, grasp->R_ref, *saved.object, saved.X_WO, points_W, o.glb_path);
+      std::cout << "wrote " << o.glb_path << "\n";
+    }
     std::cout << "frogger render: trial " << grasp->trial << " (" << (grasp->feasible ? "feasible" : "infeasible")
               << ") of " << saved.robot->name() << " on " << saved.object->name() << ", " << options.views.size()
-              << " views; wrote " << o.png_path << "\n";
+              << " views" << (o.png_path.empty() ? "" : "; wrote " + o.png_path) << "\n";
     return 0;
   } catch (const InputError& e) {
     std::cerr << "frogger render: error: " << e.what() << "\n";
@@ -74,7 +81,8 @@ void add_render_command(CLI::App& app, int& exit_status) {
   command->add_option("results", o->results_path, "JSON written by `frogger refine --json`")
       ->required()
       ->check(CLI::ExistingFile);
-  command->add_option("--png", o->png_path, "Write the picture here")->required();
+  command->add_option("--png", o->png_path, "Write the picture here (PNG)");
+  command->add_option("--glb", o->glb_path, "Also export the grasp as a glTF scene (.glb binary or .gltf)");
   command->add_option("--robot", o->robot, "Robot to use instead of the one recorded");
   command->add_option("--trial", o->trial, "Trial to draw (default: the first feasible)")->check(CLI::NonNegativeNumber);
   command->add_option("--width", o->width, "Pixels per view")->check(CLI::Range(16, 4096))->capture_default_str();

@@ -35,6 +35,11 @@ Table1Row table1_row(const std::vector<BenchRecord>& records, const std::string&
     if (record.method != method || (object != "overall" && record.object != object)) continue;
     const TrialResult& trial = record.trial;
     ++row.trials;
+    if (record.pick.simulated) {
+      ++row.simulated;
+      row.shaky_pickup_successes += record.pick.shaky_pickup ? 1 : 0;
+      row.gravity_successes += record.pick.gravity ? 1 : 0;
+    }
     solves.push_back(trial.num_solves);
     totals.push_back(trial.total_time_s);
     solve_times.insert(solve_times.end(), trial.solve_times_s.begin(), trial.solve_times_s.end());
@@ -43,6 +48,7 @@ Table1Row table1_row(const std::vector<BenchRecord>& records, const std::string&
     eps.push_back(trial.result.evaluation.epsilon);
     l_norm.push_back(trial.result.evaluation.normalized_min_weight);
   }
+  row.pick_measured = row.simulated > 0;
   row.eps = cli::quartiles(eps);
   row.l_norm = cli::quartiles(l_norm);
   row.time_per_solve_s = cli::quartiles(solve_times);
@@ -63,28 +69,38 @@ std::vector<Table1Row> table1_rows(const std::vector<BenchRecord>& records,
 }
 
 void print_table1(const std::vector<Table1Row>& rows, std::ostream& out) {
+  bool pick = false;
+  for (const Table1Row& row : rows) pick = pick || row.pick_measured;
   out << "Table I: median (q1, q3); percentiles by linear interpolation; eps and m*l* over converged\n"
-         "trials only; time per solve over every solve (SLSQP + check, no sampling); pick success\n"
-         "not measured (needs a simulator).\n";
-  const auto header = [&](const char* method, const char* object, const char* converged, const char* eps,
-                          const char* l_norm, const char* tps, const char* solves, const char* total) {
-    out << std::left << std::setw(9) << method << std::setw(22) << object << std::setw(18) << converged
-        << std::setw(32) << eps << std::setw(22) << l_norm << std::setw(26) << tps << std::setw(18) << solves
+         "trials only; time per solve over every solve (SLSQP + check, no sampling); "
+      << (pick ? "pick success of all\ntrials in MuJoCo (shaky pickup; six-gravity test), non-converged = failed.\n"
+               : "pick success\nnot measured (frogger-bench --simulate).\n");
+  const auto count_text = [](int count, int trials) {
+    const double percent = trials > 0 ? 100.0 * count / trials : 0.0;
+    return fixed(percent, 1) + "% (" + std::to_string(count) + "/" + std::to_string(trials) + ")";
+  };
+  const auto line = [&](const std::string& method, const std::string& object, const std::string& converged,
+                        const std::string& shaky, const std::string& gravity, const std::string& eps,
+                        const std::string& l_norm, const std::string& tps, const std::string& solves,
+                        const std::string& total) {
+    out << std::left << std::setw(9) << method << std::setw(22) << object << std::setw(18) << converged;
+    if (pick) out << std::setw(18) << shaky << std::setw(18) << gravity;
+    out << std::setw(32) << eps << std::setw(22) << l_norm << std::setw(26) << tps << std::setw(18) << solves
         << total << "\n";
   };
-  header("method", "object", "converged", "eps x1e3", "m*l*", "time per solve (ms)", "solves", "total time (s)");
+  line("method", "object", "converged", "pick shaky", "pick 6-gravity", "eps x1e3", "m*l*", "time per solve (ms)",
+       "solves", "total time (s)");
   for (const Table1Row& row : rows) {
-    const double percent = row.trials > 0 ? 100.0 * row.converged / row.trials : 0.0;
-    const std::string converged =
-        fixed(percent, 1) + "% (" + std::to_string(row.converged) + "/" + std::to_string(row.trials) + ")";
-    header(row.method.c_str(), row.object.c_str(), converged.c_str(), quartiles_text(row.eps, 2, 1e3).c_str(),
-           quartiles_text(row.l_norm, 2).c_str(), quartiles_text(row.time_per_solve_s, 1, 1e3).c_str(),
-           quartiles_text(row.num_solves, 1).c_str(), quartiles_text(row.total_time_s, 3).c_str());
+    line(row.method, row.object, count_text(row.converged, row.trials),
+         row.pick_measured ? count_text(row.shaky_pickup_successes, row.trials) : "-",
+         row.pick_measured ? count_text(row.gravity_successes, row.trials) : "-", quartiles_text(row.eps, 2, 1e3),
+         quartiles_text(row.l_norm, 2), quartiles_text(row.time_per_solve_s, 1, 1e3), quartiles_text(row.num_solves, 1),
+         quartiles_text(row.total_time_s, 3));
   }
 }
 
 nlohmann::json row_json(const Table1Row& row) {
-  return {{"trials", row.trials},
+  nlohmann::json json = {{"trials", row.trials},
           {"converged", row.converged},
           {"converged_fraction", row.trials > 0 ? static_cast<double>(row.converged) / row.trials : 0.0},
           {"time_per_solve_s", cli::quartiles_json(row.time_per_solve_s)},
@@ -92,9 +108,18 @@ nlohmann::json row_json(const Table1Row& row) {
           {"total_time_s", cli::quartiles_json(row.total_time_s)},
           {"l_norm", cli::quartiles_json(row.l_norm)},
           {"eps", cli::quartiles_json(row.eps)}};
+  if (row.pick_measured) {
+    const double trials = row.trials > 0 ? static_cast<double>(row.trials) : 1.0;
+    json["simulated"] = row.simulated;
+    json["shaky_pickup_successes"] = row.shaky_pickup_successes;
+    json["gravity_successes"] = row.gravity_successes;
+    json["shaky_pickup_success"] = row.shaky_pickup_successes / trials;
+    json["gravity_success"] = row.gravity_successes / trials;
+  }
+  return json;
 }
 
-nlohmann::json table1_definitions() {
+nlohmann::json table1_definitions(bool pick_measured) {
   return {{"converged", "the trial found a feasible grasp (independent check at q* passed)"},
           {"eps", "Ferrari-Canny epsilon of the reported grasp, converged trials only"},
           {"l_norm", "m*l* of the reported grasp, converged trials only"},
@@ -102,7 +127,10 @@ nlohmann::json table1_definitions() {
           {"num_solves", "initial guesses refined per trial, all trials"},
           {"total_time_s", "wall-clock time per trial incl. sampling, all trials"},
           {"percentiles", "linear interpolation between closest ranks (NumPy default, R type 7)"},
-          {"pick_success", "not measured (needs a simulator)"}};
+          {"pick_success", pick_measured ? "of all trials (non-converged = failed): the reported grasp held in "
+                                           "MuJoCo through the shaky pickup (shaky_pickup_success) / in all six "
+                                           "gravity directions (gravity_success); see options.simulation"
+                                         : "not measured (frogger-bench --simulate)"}};
 }
 
 }  // namespace frogger::bench

@@ -1,0 +1,288 @@
+#include "sim/grasp_simulation.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "sim/squeeze.hpp"
+
+namespace frogger {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// 0 → 1 with zero slope at both ends.
+double smooth_step(double tau) {
+  if (tau <= 0.0) return 0.0;
+  if (tau >= 1.0) return 1.0;
+  return 0.5 - 0.5 * std::cos(kPi * tau);
+}
+
+double rotation_angle(const Eigen::Matrix3d& R) {
+  return Eigen::AngleAxisd(R).angle();
+}
+
+// One simulated episode on its own mjData. Gravity acts on the object only, as an external
+// force at its centre of mass: the hand is gravity-compensated (as a real controller is) and
+// the shared model is never modified.
+class Episode {
+ public:
+  explicit Episode(const SimScene& scene)
+      : scene_(scene), model_(scene.model()), data_(scene.make_data()), q_star_(scene.spec().q) {
+    const SimSceneSpec& spec = scene.spec();
+    q_squeeze_ = squeeze_configuration(*spec.robot, spec.q, spec.R_ref, *spec.object, spec.X_WO,
+                                       spec.options.squeeze_depth_m);
+    target0_ = Eigen::Isometry3d::Identity();
+    target0_.translation() = Eigen::Map<const Eigen::Vector3d>(data_->mocap_pos + 3 * scene.base_target_mocap());
+    const mjtNum* quat = data_->mocap_quat + 4 * scene.base_target_mocap();
+    target0_.linear() = Eigen::Quaterniond(quat[0], quat[1], quat[2], quat[3]).toRotationMatrix();
+    const PalmFrame& palm = spec.robot->palm();
+    pivot_ = scene.palm_pose(*data_) * palm.p_LO;
+    object_mass_ = model_.body_mass[scene.object_body()];
+  }
+
+  mjData& data() { return *data_; }
+  double time() const { return data_->time; }
+
+  // Servo targets between q* and q_squeeze (fraction 0..1).
+  void set_squeeze(double fraction) {
+    for (int c = 0; c < static_cast<int>(q_star_.size()); ++c) {
+      const int a = scene_.coordinate_actuator(c);
+      if (a >= 0) data_->ctrl[a] = q_star_[c] + fraction * (q_squeeze_[c] - q_star_[c]);
+    }
+  }
+
+  void set_gravity(const Eigen::Vector3d& g) {
+    mjtNum* force = data_->xfrc_applied + 6 * scene_.object_body();
+    for (int i = 0; i < 3; ++i) force[i] = object_mass_ * g[i];
+  }
+
+  // Base target displaced by δp and turned by δθ (rotation vector) about the palm origin.
+  void set_base_offset(const Eigen::Vector3d& dp, const Eigen::Vector3d& dtheta) {
+    const double angle = dtheta.norm();
+    const Eigen::Matrix3d dR =
+        angle > 0.0 ? Eigen::AngleAxisd(angle, dtheta / angle).toRotationMatrix() : Eigen::Matrix3d::Identity();
+    const Eigen::Vector3d p = dR * (target0_.translation() - pivot_) + pivot_ + dp;
+    const Eigen::Quaterniond q(dR * target0_.linear());
+    mjtNum* pos = data_->mocap_pos + 3 * scene_.base_target_mocap();
+    mjtNum* quat = data_->mocap_quat + 4 * scene_.base_target_mocap();
+    for (int i = 0; i < 3; ++i) pos[i] = p[i];
+    quat[0] = q.w(), quat[1] = q.x(), quat[2] = q.y(), quat[3] = q.z();
+  }
+
+  // One step; false when MuJoCo diverged.
+  bool step() {
+    mj_step(&model_, data_.get());
+    if (data_->warning[mjWARN_BADQACC].number > 0) return false;
+    for (int i = 0; i < model_.nq; ++i) {
+      if (!std::isfinite(data_->qpos[i])) return false;
+    }
+    return true;
+  }
+
+  // Runs for `duration` seconds calling `before(t_phase)` ahead of each step and `after()` after
+  // it; stops early when `after` returns false. Returns false when MuJoCo diverged.
+  template <typename Before, typename After>
+  bool run(double duration, Before before, After after) {
+    const double dt = model_.opt.timestep;
+    const int steps = static_cast<int>(std::ceil(duration / dt - 1e-9));
+    for (int k = 0; k < steps; ++k) {
+      before(k * dt);
+      if (!step()) {
+        unstable_ = true;
+        return false;
+      }
+      if (!after()) return true;
+    }
+    return true;
+  }
+
+  void squeeze_and_settle() {
+    const SimOptions& o = scene_.spec().options;
+    set_gravity(Eigen::Vector3d::Zero());
+    run(o.squeeze_time_s, [&](double t) { set_squeeze(smooth_step(t / o.squeeze_time_s)); }, [] { return true; });
+    set_squeeze(1.0);
+    run(o.settle_time_s, [](double) {}, [] { return true; });
+  }
+
+  bool unstable() const { return unstable_; }
+
+  int fingertips_in_contact() const {
+    const RobotModel& robot = *scene_.spec().robot;
+    int count = 0;
+    for (const Fingertip& tip : robot.fingertips()) {
+      const int tip_body = scene_.robot_bodies()[static_cast<size_t>(tip.link)];
+      for (int k = 0; k < data_->ncon; ++k) {
+        const int b1 = model_.geom_bodyid[data_->contact[k].geom1];
+        const int b2 = model_.geom_bodyid[data_->contact[k].geom2];
+        if ((b1 == tip_body && b2 == scene_.object_body()) || (b2 == tip_body && b1 == scene_.object_body())) {
+          ++count;
+          break;
+        }
+      }
+    }
+    return count;
+  }
+
+  Eigen::Isometry3d object_in_palm() const { return scene_.palm_pose(*data_).inverse() * scene_.object_pose(*data_); }
+  Eigen::Vector3d object_position() const { return scene_.object_pose(*data_).translation(); }
+
+ private:
+  const SimScene& scene_;
+  const mjModel& model_;
+  MjDataPtr data_;
+  Eigen::VectorXd q_star_, q_squeeze_;
+  Eigen::Isometry3d target0_;
+  Eigen::Vector3d pivot_;
+  double object_mass_ = 0.0;
+  bool unstable_ = false;
+};
+
+ShakyPickupResult shaky_pickup(const SimScene& scene, int& fingertips_in_contact, double& squeeze_drift,
+                               double& simulated_time) {
+  const SimOptions& o = scene.spec().options;
+  Episode episode(scene);
+  const Eigen::Vector3d p_start = episode.object_position();
+  episode.squeeze_and_settle();
+  ShakyPickupResult result;
+  fingertips_in_contact = episode.fingertips_in_contact();
+  squeeze_drift = (episode.object_position() - p_start).norm();
+  if (episode.unstable()) {
+    result.failed_phase = "unstable";
+    result.failure_time_s = episode.time();
+    simulated_time = episode.time();
+    return result;
+  }
+  const Eigen::Isometry3d X_PO_ref = episode.object_in_palm();
+
+  // Phase name for reports; the monitor stops the phase at the first threshold crossing.
+  std::string phase;
+  bool failed = false;
+  const auto monitor = [&] {
+    const Eigen::Isometry3d X_PO = episode.object_in_palm();
+    const double translation = (X_PO.translation() - X_PO_ref.translation()).norm();
+    const double rotation = rotation_angle(X_PO_ref.linear().transpose() * X_PO.linear());
+    result.max_translation_m = std::max(result.max_translation_m, translation);
+    result.max_rotation_rad = std::max(result.max_rotation_rad, rotation);
+    if (translation > o.max_translation_m || rotation > o.max_rotation_rad) {
+      failed = true;
+      result.failed_phase = phase;
+      result.failure_time_s = episode.time();
+      return false;
+    }
+    return true;
+  };
+  const Eigen::Vector3d down(0.0, 0.0, -o.gravity);
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+
+  // Per-axis phases of the shake: the only randomness, drawn from the seed.
+  std::mt19937_64 rng(o.seed);
+  std::uniform_real_distribution<double> uniform(0.0, 2.0 * kPi);
+  std::array<double, 6> phases{};
+  for (double& p : phases) p = uniform(rng);
+
+  struct Phase {
+    const char* name;
+    double duration;
+    std::function<void(double)> before;
+  };
+  const double lift = o.lift_height_m;
+  const double omega = 2.0 * kPi * o.shake_frequency_hz;
+  const double period = 1.0 / o.shake_frequency_hz;
+  const std::vector<Phase> phases_list = {
+      {"gravity", o.gravity_ramp_s, [&](double t) { episode.set_gravity(smooth_step(t / o.gravity_ramp_s) * down); }},
+      {"lift", o.lift_time_s,
+       [&](double t) {
+         episode.set_gravity(down);
+         episode.set_base_offset(Eigen::Vector3d(0, 0, lift * smooth_step(t / o.lift_time_s)), zero);
+       }},
+      {"hold", o.hold_time_s, [&](double) { episode.set_base_offset(Eigen::Vector3d(0, 0, lift), zero); }},
+      {"shake", o.shake_time_s,
+       [&](double t) {
+         const double fade = smooth_step(t / period);
+         Eigen::Vector3d dp(0, 0, lift), dtheta;
+         for (int k = 0; k < 3; ++k) {
+           dp[k] += fade * o.shake_translation_m * std::sin(omega * t + phases[static_cast<size_t>(k)]);
+           dtheta[k] = fade * o.shake_rotation_rad * std::sin(omega * t + phases[static_cast<size_t>(k + 3)]);
+         }
+         episode.set_base_offset(dp, dtheta);
+       }},
+  };
+  for (const Phase& p : phases_list) {
+    phase = p.name;
+    if (!episode.run(p.duration, p.before, monitor)) {
+      result.failed_phase = "unstable";
+      result.failure_time_s = episode.time();
+      failed = true;
+      break;
+    }
+    if (failed) break;
+  }
+  result.success = !failed;
+  simulated_time = episode.time();
+  return result;
+}
+
+GravityEpisodeResult gravity_episode(const SimScene& scene, const Eigen::Vector3d& direction, double& simulated_time) {
+  const SimOptions& o = scene.spec().options;
+  Episode episode(scene);
+  episode.squeeze_and_settle();
+  GravityEpisodeResult result;
+  result.direction = direction;
+  if (episode.unstable()) {
+    simulated_time += episode.time();
+    return result;
+  }
+  const Eigen::Vector3d p_ref = episode.object_position();
+  bool failed = false;
+  const bool ok = episode.run(
+      o.gravity_test_time_s,
+      [&](double t) { episode.set_gravity(smooth_step(t / o.gravity_ramp_s) * o.gravity * direction); },
+      [&] {
+        result.max_drift_m = std::max(result.max_drift_m, (episode.object_position() - p_ref).norm());
+        failed = result.max_drift_m > o.gravity_test_max_drift_m;
+        return !failed;
+      });
+  result.success = ok && !failed;
+  simulated_time += episode.time();
+  return result;
+}
+
+}  // namespace
+
+void squeeze_and_settle(const SimScene& scene, mjData& data) {
+  Episode episode(scene);
+  episode.squeeze_and_settle();
+  mj_copyData(&data, &scene.model(), &episode.data());
+}
+
+GraspSimulationResult simulate_grasp(const SimScene& scene) {
+  const auto start = std::chrono::steady_clock::now();
+  const SimOptions& o = scene.spec().options;
+  GraspSimulationResult result;
+  result.warnings = scene.spec().object_geometry.warnings;
+  double time = 0.0;
+  result.shaky_pickup = shaky_pickup(scene, result.fingertips_in_contact, result.squeeze_drift_m, time);
+  result.simulated_time_s = time;
+  if (o.run_gravity_test) {
+    for (int axis = 0; axis < 3; ++axis) {
+      for (double sign : {1.0, -1.0}) {
+        Eigen::Vector3d direction = Eigen::Vector3d::Zero();
+        direction[axis] = sign;
+        result.gravity_episodes.push_back(gravity_episode(scene, direction, result.simulated_time_s));
+        result.gravity_successes += result.gravity_episodes.back().success ? 1 : 0;
+      }
+    }
+    result.gravity_success = result.gravity_successes == 6;
+  }
+  if (result.shaky_pickup.failed_phase == "unstable") result.warnings.push_back("simulation unstable (MuJoCo diverged)");
+  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace frogger

@@ -1,0 +1,56 @@
+#pragma once
+// The physics check of one grasp (method.md §9, "pick success"):
+//   shaky pickup (the paper): squeeze and settle with gravity off, then gravity on, lift, hold
+//     and shake the hand base (sinusoids along and about x, y, z); success when the object
+//     never moves relative to the palm beyond SimOptions::max_translation_m / max_rotation_rad;
+//   six-gravity test (BODex): six episodes, each squeeze and settle, then gravity along ±x, ±y,
+//     ±z with the base held still; an episode succeeds when the object stays within
+//     SimOptions::gravity_test_max_drift_m; the test succeeds when all six do.
+// Deterministic: the same scene and options (seed included) give the same result.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "sim/sim_scene.hpp"
+
+namespace frogger {
+
+struct ShakyPickupResult {
+  bool success = false;
+  double max_translation_m = 0.0;  ///< largest object motion relative to the palm
+  double max_rotation_rad = 0.0;
+  /// "" on success, else the phase in which a threshold was crossed ("gravity", "lift",
+  /// "hold", "shake") or "unstable" when MuJoCo diverged.
+  std::string failed_phase;
+  double failure_time_s = 0.0;  ///< simulated time of the failure (s)
+};
+
+struct GravityEpisodeResult {
+  Eigen::Vector3d direction = Eigen::Vector3d::Zero();  ///< unit, world frame
+  bool success = false;
+  double max_drift_m = 0.0;
+};
+
+struct GraspSimulationResult {
+  ShakyPickupResult shaky_pickup;
+  std::vector<GravityEpisodeResult> gravity_episodes;  ///< empty when the test is off
+  int gravity_successes = 0;
+  bool gravity_success = false;  ///< all six episodes succeeded
+  /// Fingertips touching the object after the squeeze (shaky-pickup episode).
+  int fingertips_in_contact = 0;
+  /// Object translation during squeeze and settle (a grasp that pushes the object away).
+  double squeeze_drift_m = 0.0;
+  std::vector<std::string> warnings;  ///< e.g. from the object geometry, instabilities
+  double simulated_time_s = 0.0;
+  double wall_time_s = 0.0;
+};
+
+/// Runs both tests on `scene` (its spec's q* and options).
+GraspSimulationResult simulate_grasp(const SimScene& scene);
+
+/// The squeeze phase alone, leaving `data` settled with gravity off (for pictures).
+void squeeze_and_settle(const SimScene& scene, mjData& data);
+
+}  // namespace frogger

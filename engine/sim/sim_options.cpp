@@ -1,0 +1,61 @@
+#include "sim/sim_options.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "common/error.hpp"
+
+namespace frogger {
+namespace {
+
+void require_positive(double value, const char* field) {
+  require(std::isfinite(value) && value > 0.0,
+          std::string("SimOptions.") + field + ": must be finite and > 0 (got " + std::to_string(value) + ")");
+}
+
+void require_non_negative(double value, const char* field) {
+  require(std::isfinite(value) && value >= 0.0,
+          std::string("SimOptions.") + field + ": must be finite and >= 0 (got " + std::to_string(value) + ")");
+}
+
+}  // namespace
+
+void validate_sim_options(const SimOptions& o) {
+  require_positive(o.timestep_s, "timestep_s");
+  require(o.timestep_s <= 0.01, "SimOptions.timestep_s: must be <= 0.01 s for stable contacts");
+  require_positive(o.friction_coefficient, "friction_coefficient");
+  require(o.contact_dimension == 1 || o.contact_dimension == 3 || o.contact_dimension == 4 ||
+              o.contact_dimension == 6,
+          "SimOptions.contact_dimension: must be 1, 3, 4 or 6 (got " + std::to_string(o.contact_dimension) + ")");
+  require_non_negative(o.torsional_friction_m, "torsional_friction_m");
+  require(std::isfinite(o.impratio) && o.impratio >= 1.0, "SimOptions.impratio: must be finite and >= 1");
+  require_positive(o.object_density, "object_density");
+  require_positive(o.link_density, "link_density");
+  require_positive(o.joint_stiffness, "joint_stiffness");
+  require_non_negative(o.joint_damping, "joint_damping");
+  require_non_negative(o.joint_armature, "joint_armature");
+  require_positive(o.joint_torque_limit, "joint_torque_limit");
+  require_positive(o.base_weld_time_constant_s, "base_weld_time_constant_s");
+  require_non_negative(o.squeeze_depth_m, "squeeze_depth_m");
+  require(o.squeeze_depth_m <= 0.02, "SimOptions.squeeze_depth_m: must be <= 0.02 m");
+  require_positive(o.squeeze_time_s, "squeeze_time_s");
+  require_non_negative(o.settle_time_s, "settle_time_s");
+  require_non_negative(o.gravity, "gravity");
+  require_positive(o.gravity_ramp_s, "gravity_ramp_s");
+  require_non_negative(o.lift_height_m, "lift_height_m");
+  require_positive(o.lift_time_s, "lift_time_s");
+  require_non_negative(o.hold_time_s, "hold_time_s");
+  require_non_negative(o.shake_translation_m, "shake_translation_m");
+  require_non_negative(o.shake_rotation_rad, "shake_rotation_rad");
+  require_positive(o.shake_frequency_hz, "shake_frequency_hz");
+  require_non_negative(o.shake_time_s, "shake_time_s");
+  require_positive(o.max_translation_m, "max_translation_m");
+  require_positive(o.max_rotation_rad, "max_rotation_rad");
+  require_positive(o.gravity_test_time_s, "gravity_test_time_s");
+  require_positive(o.gravity_test_max_drift_m, "gravity_test_max_drift_m");
+  const double total = o.squeeze_time_s + o.settle_time_s + o.gravity_ramp_s + o.lift_time_s + o.hold_time_s +
+                       o.shake_time_s + 6.0 * o.gravity_test_time_s;
+  require(total <= 600.0, "SimOptions: the phases add up to more than 600 s of simulated time");
+}
+
+}  // namespace frogger

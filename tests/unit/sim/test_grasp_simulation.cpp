@@ -1,0 +1,119 @@
+// The physics check on real grasps: a grasp the refiner found on a sphere (allegro_rh, four
+// fingertips enveloping it) holds through the shaky pickup and the six-gravity test; the same
+// grasp with the hand pulled back 6 cm (fingers off the object) fails both; the outcome is
+// deterministic for a seed.
+
+#include <limits>
+#include <memory>
+
+#include <gtest/gtest.h>
+
+#include "object/object_model.hpp"
+#include "refine/refine_scene.hpp"
+#include "refine/refiner.hpp"
+#include "refine/trial_loop.hpp"
+#include "robot/builtin_robots.hpp"
+#include "robot/kinematics.hpp"
+#include "robot/kinematics_data.hpp"
+#include "sim/grasp_simulation.hpp"
+
+namespace frogger {
+namespace {
+
+struct SphereGrasp {
+  RobotModelPtr robot;
+  std::shared_ptr<const ObjectModel> object;
+  RefineResult result;
+};
+
+// The first feasible trial from seed 0, reproducible (IK time cap off).
+const SphereGrasp& sphere_grasp() {
+  static const SphereGrasp grasp = [] {
+    SphereGrasp g;
+    g.robot = load_builtin_robot("allegro_rh");
+    g.object = ObjectModel::from_primitive(Primitive::sphere(0.04));
+    RefineOptions options;
+    options.max_solves_per_trial = 20;
+    const RefineScenePtr scene = RefineScene::create(g.robot, g.object, Eigen::Isometry3d::Identity(), options);
+    SamplerOptions sampler_options;
+    sampler_options.ik.time_limit_s = std::numeric_limits<double>::infinity();
+    const HeuristicSampler sampler = make_sampler(*scene, sampler_options);
+    RefineWorkspace workspace(scene);
+    SamplerWorkspace sampler_workspace(*g.robot);
+    for (std::uint64_t seed = 0; seed < 10; ++seed) {
+      const TrialResult trial = run_trial(workspace, sampler, sampler_workspace, candidate_seed(0, seed));
+      if (trial.feasible) {
+        g.result = trial.result;
+        break;
+      }
+    }
+    return g;
+  }();
+  return grasp;
+}
+
+SimSceneSpec spec_for(const SphereGrasp& g, const Eigen::VectorXd& q) {
+  SimSceneSpec spec;
+  spec.robot = g.robot;
+  spec.object = g.object;
+  spec.object_geometry = object_collision_geometry(*g.object);
+  spec.q = q;
+  spec.R_ref = g.result.R_ref;
+  return spec;
+}
+
+TEST(GraspSimulation, RefinedSphereGraspHolds) {
+  const SphereGrasp& g = sphere_grasp();
+  ASSERT_TRUE(g.result.feasible()) << "the refiner found no sphere grasp";
+  const SimScene scene(spec_for(g, g.result.q));
+  const GraspSimulationResult r = simulate_grasp(scene);
+  EXPECT_EQ(r.fingertips_in_contact, 4);
+  EXPECT_TRUE(r.shaky_pickup.success) << "failed in " << r.shaky_pickup.failed_phase << ", moved "
+                                      << r.shaky_pickup.max_translation_m << " m, turned "
+                                      << r.shaky_pickup.max_rotation_rad << " rad";
+  EXPECT_LT(r.shaky_pickup.max_translation_m, scene.spec().options.max_translation_m);
+  EXPECT_EQ(r.gravity_episodes.size(), 6u);
+  EXPECT_TRUE(r.gravity_success) << r.gravity_successes << "/6 gravity directions held";
+  EXPECT_TRUE(r.warnings.empty());
+  // Shaky pickup 0.3 + 0.3 + 0.2 + 1.0 + 0.5 + 2.0 s, six gravity episodes of 1.6 s.
+  EXPECT_NEAR(r.simulated_time_s, 4.3 + 6 * 1.6, 0.05);
+}
+
+TEST(GraspSimulation, FingersOffTheObjectFail) {
+  const SphereGrasp& g = sphere_grasp();
+  ASSERT_TRUE(g.result.feasible());
+  // Pull the hand back along its palm normal: every fingertip leaves the sphere.
+  KinematicsData kinematics(*g.robot);
+  kinematics.R_ref = g.result.R_ref;
+  forward_kinematics(*g.robot, kinematics, g.result.q);
+  const Eigen::Vector3d normal_W = kinematics.R_WL[static_cast<size_t>(g.robot->palm().link)] * g.robot->palm().normal_L;
+  Eigen::VectorXd q = g.result.q;
+  q.head<3>() -= 0.06 * normal_W;
+  const SimScene scene(spec_for(g, q));
+  const GraspSimulationResult r = simulate_grasp(scene);
+  EXPECT_EQ(r.fingertips_in_contact, 0);
+  EXPECT_FALSE(r.shaky_pickup.success);
+  EXPECT_EQ(r.shaky_pickup.failed_phase, "gravity");  // falls as soon as gravity acts
+  EXPECT_FALSE(r.gravity_success);
+  EXPECT_LE(r.gravity_successes, 1);  // at most the direction that pushes it into the palm
+}
+
+TEST(GraspSimulation, SameSeedSameOutcome) {
+  const SphereGrasp& g = sphere_grasp();
+  ASSERT_TRUE(g.result.feasible());
+  SimSceneSpec spec = spec_for(g, g.result.q);
+  spec.options.run_gravity_test = false;
+  spec.options.seed = 3;
+  const SimScene scene(spec);
+  const GraspSimulationResult a = simulate_grasp(scene);
+  const GraspSimulationResult b = simulate_grasp(SimScene(spec));
+  EXPECT_EQ(a.shaky_pickup.success, b.shaky_pickup.success);
+  EXPECT_EQ(a.shaky_pickup.max_translation_m, b.shaky_pickup.max_translation_m);  // bitwise
+  EXPECT_EQ(a.shaky_pickup.max_rotation_rad, b.shaky_pickup.max_rotation_rad);
+  spec.options.seed = 4;  // other shake phases: another trajectory
+  const GraspSimulationResult c = simulate_grasp(SimScene(spec));
+  EXPECT_NE(a.shaky_pickup.max_translation_m, c.shaky_pickup.max_translation_m);
+}
+
+}  // namespace
+}  // namespace frogger
