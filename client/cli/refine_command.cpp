@@ -45,6 +45,7 @@ struct RefineCommandOptions {
   int max_evaluations = 0;  // 0: the default (RefineOptions::max_evaluations)
 #ifdef FROGGER_REMOTE_MODE
   RemoteConnection connection;  // server empty: in-process
+  std::string candidates_path;  // remote refine: candidates from a file
   bool generate = false;        // remote mode: the Generate RPC instead of a Refine batch
 #endif
 };
@@ -160,6 +161,7 @@ int run_remote(const RefineCommandOptions& o) {
   remote.time_limit_s = o.generate ? o.trial_time_limit_s : 0.0;
   remote.max_evaluations = o.max_evaluations;
   remote.json_path = o.json_path;
+  remote.candidates_path = o.candidates_path;
   return run_remote_refine(remote);
 }
 #endif
@@ -169,6 +171,9 @@ int run_refine(const RefineCommandOptions& o) {
   if (!o.connection.server.empty()) return run_remote(o);
 #endif
   try {
+#ifdef FROGGER_REMOTE_MODE
+    require(o.candidates_path.empty(), "--candidates: only with --server (in-process refine samples its own)");
+#endif
     require(!o.robot.empty() || !o.urdf.empty(), "--robot: give a builtin robot name, a hand spec path, or --urdf with --hand");
     const RobotModelPtr robot = o.urdf.empty() ? load_robot_spec(o.robot, "--robot") : load_robot_files(o.urdf, o.hand);
     const auto object = load_object_spec(o.object, o.scale, "--object");
@@ -249,6 +254,12 @@ void add_trial_command(CLI::App& app, int& exit_status, bool generate) {
 #ifdef FROGGER_REMOTE_MODE
   options->generate = generate;
   add_remote_options(*command, options->connection, /*server_optional=*/true);
+  if (!generate) {
+    command->add_option("--candidates", options->candidates_path,
+                        "With --server: refine the candidates of this JSON file ({\"candidates\": [[q...]]}, "
+                        "canonical q) instead of sampled ones")
+        ->check(CLI::ExistingFile);
+  }
 #endif
   CLI::Option* robot = command->add_option(
       "--robot", options->robot, "Builtin robot (allegro_rh, fr3_allegro_rh, barrett_bh280) or a .hand.json path");

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -40,6 +42,32 @@ void print_result_line(const v1::GraspResult& result, std::ostream& out) {
       << std::scientific << std::setprecision(2) << result.epsilon() << std::setw(10) << std::fixed
       << std::setprecision(4) << result.solve_time() + result.validation_time() << "  "
       << (result.first_violated().empty() ? std::string("-") : result.first_violated()) << "\n";
+}
+
+// {"candidates": [[q...], ...]}: each q in the canonical order with nq finite entries.
+std::vector<std::vector<double>> read_candidates(const std::string& path, int nq) {
+  std::ifstream in(path);
+  require(static_cast<bool>(in), "--candidates: cannot open '" + path + "'");
+  std::stringstream text;
+  text << in.rdbuf();
+  const nlohmann::json document = parse_json_text(text.str(), "--candidates " + path);
+  require(document.is_object() && document.contains("candidates") && document["candidates"].is_array() &&
+              !document["candidates"].empty(),
+          "--candidates: '" + path + "' needs a non-empty array \"candidates\"");
+  std::vector<std::vector<double>> candidates;
+  for (std::size_t i = 0; i < document["candidates"].size(); ++i) {
+    const nlohmann::json& row = document["candidates"][i];
+    const std::string where = "--candidates: candidates[" + std::to_string(i) + "]";
+    require(row.is_array() && static_cast<int>(row.size()) == nq,
+            where + " must have " + std::to_string(nq) + " numbers");
+    std::vector<double> q;
+    for (const nlohmann::json& value : row) {
+      require(value.is_number() && std::isfinite(value.get<double>()), where + ": entries must be finite numbers");
+      q.push_back(value.get<double>());
+    }
+    candidates.push_back(std::move(q));
+  }
+  return candidates;
 }
 
 void fill_options(const RemoteRefineOptions& o, bool on_table, v1::RefineOptions* options) {
@@ -98,8 +126,13 @@ int run_remote_refine(const RemoteRefineOptions& o) {
       request.set_object_id(object);
       fill_pose(setting.scene->X_WO(), request.mutable_object_pose());
       fill_options(o, setting.on_table, request.mutable_options());
+      if (!o.candidates_path.empty()) {
+        for (const std::vector<double>& q : read_candidates(o.candidates_path, robot->nq())) {
+          request.add_candidates()->mutable_q()->mutable_values()->Assign(q.begin(), q.end());
+        }
+      }
       SamplerWorkspace sampler_workspace(*robot);
-      for (int i = 0; i < o.num_candidates; ++i) {
+      for (int i = 0; o.candidates_path.empty() && i < o.num_candidates; ++i) {
         std::mt19937_64 rng(candidate_seed(o.seed, static_cast<std::uint64_t>(i)));
         const InitialGuess guess = setting.sampler->sample(rng, sampler_workspace);
         const std::vector<double> q = canonical_q(*robot, guess.q, guess.base.q_WB.normalized().toRotationMatrix());

@@ -43,6 +43,9 @@ struct RemoteRefineOptions {
   double time_limit_s = 0.0;          ///< generate: total limit (0: the server's default)
   int max_evaluations = 0;            ///< 0: the server's default
   std::string json_path;
+  /// refine: candidates from this JSON file ({"candidates": [[q...], ...]}, canonical order and
+  /// form) instead of sampled ones.
+  std::string candidates_path;
 };
 
 int run_remote_refine(const RemoteRefineOptions& options);

@@ -8,6 +8,7 @@ find_package(gRPC CONFIG REQUIRED)
 add_library(frogger_client STATIC
   src/client.cpp
   src/client_error.cpp
+  src/channel_config.cpp
   src/health_probe.cpp)
 add_library(frogger::frogger_client ALIAS frogger_client)
 target_include_directories(frogger_client

@@ -1,6 +1,8 @@
 #include "frogger/client/client.hpp"
 
+#include <algorithm>
 #include <atomic>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -12,6 +14,7 @@
 #include <grpcpp/create_channel.h>
 #include <grpcpp/security/credentials.h>
 
+#include "channel_config.hpp"
 #include "health_probe.hpp"
 
 namespace frogger {
@@ -48,7 +51,35 @@ Client::Client(ClientOptions options) : options_(std::move(options)) {
   } else {
     credentials = grpc::InsecureChannelCredentials();
   }
-  channel_ = grpc::CreateCustomChannel(options_.target, credentials, arguments);
+  if (!options_.load_balancing.empty() && options_.load_balancing != "round_robin" &&
+      options_.load_balancing != "pick_first") {
+    throw ClientError("connect " + options_.target,
+                      grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                                   "ClientOptions.load_balancing must be round_robin, pick_first or empty, got '" +
+                                       options_.load_balancing + "'"));
+  }
+  if (options_.max_attempts < 1 || options_.max_attempts > 5) {
+    throw ClientError("connect " + options_.target,
+                      grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                                   "ClientOptions.max_attempts must be in [1, 5], got " +
+                                       std::to_string(options_.max_attempts)));
+  }
+  const std::string policy = !options_.load_balancing.empty() ? options_.load_balancing
+                             : client_detail::spans_replicas(options_.target) ? "round_robin"
+                                                                                : "pick_first";
+  arguments.SetServiceConfigJSON(client_detail::service_config_json(policy, options_.max_attempts));
+  // A replica that restarts is found again within ~0.1–2 s (gRPC's default backoff starts at 1 s
+  // and grows to 120 s).
+  arguments.SetInt(GRPC_ARG_INITIAL_RECONNECT_BACKOFF_MS, 100);
+  arguments.SetInt(GRPC_ARG_MIN_RECONNECT_BACKOFF_MS, 100);
+  arguments.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 2000);
+  std::string target;
+  try {
+    target = client_detail::resolver_target(options_.target);
+  } catch (const std::invalid_argument& error) {
+    throw ClientError("connect " + options_.target, grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, error.what()));
+  }
+  channel_ = grpc::CreateCustomChannel(target, credentials, arguments);
   const auto deadline = std::chrono::system_clock::now() + options_.connect_timeout;
   if (!channel_->WaitForConnected(deadline)) {
     throw ClientError("connect " + options_.target,
@@ -204,6 +235,68 @@ std::vector<v1::GraspResult> Client::refine(const v1::RefineRequest& request) {
                   }));
   return {std::make_move_iterator(response.mutable_results()->begin()),
           std::make_move_iterator(response.mutable_results()->end())};
+}
+
+std::vector<v1::GraspResult> Client::refine_chunked(const v1::RefineRequest& request, const ChunkOptions& chunks) {
+  if (chunks.chunk_size == 0 || chunks.max_concurrent == 0 || chunks.max_attempts < 1) {
+    throw ClientError("Refine", grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                                             "ChunkOptions: chunk_size, max_concurrent and max_attempts must be >= 1"));
+  }
+  const std::size_t n = static_cast<std::size_t>(request.candidates_size());
+  std::vector<v1::GraspResult> results(n);
+  std::mutex mutex;
+  std::size_t next_chunk_start = 0;
+  std::exception_ptr first_error;
+  // Workers pull chunk starts; each chunk is sent until it succeeds or fails for good.
+  auto worker = [&] {
+    for (;;) {
+      std::size_t start = 0;
+      {
+        const std::lock_guard<std::mutex> lock(mutex);
+        if (first_error || next_chunk_start >= n) return;
+        start = next_chunk_start;
+        next_chunk_start += chunks.chunk_size;
+      }
+      const std::size_t end = std::min(n, start + chunks.chunk_size);
+      v1::RefineRequest chunk = request;
+      chunk.clear_candidates();
+      for (std::size_t i = start; i < end; ++i) *chunk.add_candidates() = request.candidates(static_cast<int>(i));
+      try {
+        std::vector<v1::GraspResult> answered;
+        for (int attempt = 1;; ++attempt) {
+          try {
+            answered = refine(chunk);
+            break;
+          } catch (const ClientError& error) {
+            const grpc::StatusCode code = error.code();
+            // NOT_FOUND: refine() registered the model again, but through round_robin that may
+            // have reached another replica than the one missing it; the next send tries again.
+            const bool transient = code == grpc::StatusCode::UNAVAILABLE ||
+                                   code == grpc::StatusCode::RESOURCE_EXHAUSTED ||
+                                   code == grpc::StatusCode::ABORTED || code == grpc::StatusCode::NOT_FOUND;
+            if (!transient || attempt >= chunks.max_attempts) throw;
+            std::this_thread::sleep_for(std::chrono::milliseconds(50 * attempt));
+          }
+        }
+        for (v1::GraspResult& result : answered) {
+          const std::size_t global = start + result.candidate_index();
+          result.set_candidate_index(static_cast<std::uint32_t>(global));
+          results[global] = std::move(result);
+        }
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        if (!first_error) first_error = std::current_exception();
+        return;
+      }
+    }
+  };
+  const std::size_t num_chunks = (n + chunks.chunk_size - 1) / chunks.chunk_size;
+  std::vector<std::thread> threads;
+  for (std::size_t t = 1; t < std::min(chunks.max_concurrent, num_chunks); ++t) threads.emplace_back(worker);
+  worker();
+  for (std::thread& thread : threads) thread.join();
+  if (first_error) std::rethrow_exception(first_error);
+  return results;
 }
 
 std::future<std::vector<v1::GraspResult>> Client::refine_async(v1::RefineRequest request) {

@@ -29,6 +29,9 @@ set(frogger_python_env
   "FROGGER_SERVER=$<TARGET_FILE:frogger-server>"
   "FROGGER_ASSETS_DIR=${FROGGER_ASSETS_DIR}"
   "PYTHONDONTWRITEBYTECODE=1")
+if(TARGET frogger)
+  list(APPEND frogger_python_env "FROGGER_CLI=$<TARGET_FILE:frogger>")
+endif()
 
 # frogger_add_python_test(<name> <script> [LABELS ...] [FIXTURES ...])
 function(frogger_add_python_test name script)

@@ -1,11 +1,13 @@
 """A second, independent gRPC stack: a Node.js client (@grpc/grpc-js + @grpc/proto-loader,
 loading proto/ at run time) registers an object, describes a robot and refines one candidate
-on the same server as the Python client, and must get the same ids and the same q*."""
+on the same server as the Python client and the C++ client (the `frogger` CLI's remote mode),
+and must get the same ids and the same q*."""
 
 import json
 import os
 import subprocess
 import sys
+import tempfile
 import unittest
 
 import numpy as np
@@ -62,6 +64,29 @@ class NodeInteropTest(unittest.TestCase):
         # Same server, same request: bit-identical doubles through two independent stacks.
         np.testing.assert_array_equal(node_q, python.q[0])
         self.assertEqual(self.node["refine"]["feasible"], bool(python.feasible[0]))
+
+    def test_node_refines_to_the_same_q_as_the_cpp_client(self):
+        cli = os.environ.get("FROGGER_CLI", "")
+        if not os.path.isfile(cli):
+            self.skipTest("no frogger CLI (FROGGER_CLI) in this build")
+        if self.node["refine"].get("code") == UNIMPLEMENTED:
+            skip_unless_refine_works(self.client)
+        with tempfile.TemporaryDirectory() as directory:
+            candidates = os.path.join(directory, "candidates.json")
+            report = os.path.join(directory, "cpp.json")
+            with open(candidates, "w") as stream:
+                json.dump({"candidates": [self.q0.tolist()]}, stream)
+            completed = subprocess.run(
+                [cli, "refine", "--server", self.server.address, "--robot", "allegro_rh",
+                 "--object", "cylinder:0.03,0.12", "--candidates", candidates,
+                 "--max-evaluations", str(OPTIONS["max_evaluations"]), "--seed", str(OPTIONS["seed"]),
+                 "--json", report], capture_output=True, text=True, timeout=60)
+            self.assertEqual(completed.returncode, 0, completed.stdout + completed.stderr)
+            with open(report) as stream:
+                cpp = json.load(stream)["results"][0]
+        node_q = np.asarray(self.node["refine"]["q"], dtype=np.float64)
+        np.testing.assert_array_equal(node_q, np.asarray(cpp["q"], dtype=np.float64))
+        self.assertEqual(self.node["refine"]["feasible"], cpp["feasible"])
 
 
 if __name__ == "__main__":

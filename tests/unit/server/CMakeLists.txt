@@ -61,6 +61,8 @@ if(TARGET frogger_client)
     LABELS integration)
   target_compile_definitions(test_engine_server PRIVATE
     FROGGER_SERVER_BINARY="$<TARGET_FILE:frogger-server>")
+  target_include_directories(test_engine_server SYSTEM PRIVATE ${FROGGER_HTTPLIB_INCLUDE_DIR})
+  target_link_libraries(test_engine_server PRIVATE ${FROGGER_HTTPLIB_LIBRARY})
   add_dependencies(test_engine_server frogger-server)
 
   # find_package(frogger_client) from an install tree (not under sanitizers: the consumer is a

@@ -25,6 +25,16 @@
 #include "robot/builtin_robots.hpp"
 #include "server_process.hpp"
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+#include <csignal>
+#include <cstdio>
+
+// Last: httplib.h's system headers break Eigen's templates when included before them.
+#include <httplib.h>
+
 namespace frogger {
 namespace {
 
@@ -418,6 +428,129 @@ TEST(EngineServerLifecycle, SigtermDuringABatchExitsZeroAndAFreshReplicaGetsMode
   const std::vector<v1::GraspResult> again = client.refine(batch);
   EXPECT_EQ(again.size(), 2u);
   EXPECT_EQ(server->terminate(std::chrono::seconds(20)), 0);
+}
+
+// A TCP port nothing listens on now (for a replica's metrics endpoint).
+int free_port() {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  address.sin_port = 0;
+  bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof address);
+  socklen_t length = sizeof address;
+  getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length);
+  close(fd);
+  return ntohs(address.sin_port);
+}
+
+// Candidates a replica has refined: frogger_candidate_duration_seconds_count{kind="refine"}.
+long refined_candidates(int metrics_port) {
+  httplib::Client http("127.0.0.1", metrics_port);
+  http.set_connection_timeout(2);
+  const auto response = http.Get("/metrics");
+  if (!response || response->status != 200) return -1;
+  const std::string key = "frogger_candidate_duration_seconds_count{kind=\"refine\"} ";
+  const auto at = response->body.find(key);
+  return at == std::string::npos ? 0 : std::stol(response->body.substr(at + key.size()));
+}
+
+// Scale-out on loopback with the C++ client: three replicas behind one round_robin channel
+// (a target list), 300 candidates in chunks, one replica SIGKILLed mid-batch. Every candidate
+// gets exactly one result, the one a single replica computes, and every replica served some.
+TEST(ClientScaleOut, BatchSurvivesAReplicaKilledMidBatch) {
+  constexpr int kCandidates = 300;
+  constexpr std::size_t kChunk = 10;
+  std::vector<int> metrics_ports;
+  std::vector<std::unique_ptr<ServerProcess>> replicas;
+  std::string targets;
+  for (int r = 0; r < 3; ++r) {
+    metrics_ports.push_back(free_port());
+    replicas.push_back(std::make_unique<ServerProcess>(std::vector<std::string>{
+        "--address", "127.0.0.1:0", "--metrics-address", "127.0.0.1:" + std::to_string(metrics_ports.back()),
+        "--threads", "1", "--log-level", "error"}));
+    ASSERT_FALSE(replicas.back()->target().empty());
+    targets += (targets.empty() ? "" : ",") + replicas.back()->target();
+  }
+  ClientOptions options;
+  options.target = targets;
+  options.connect_timeout = std::chrono::seconds(20);
+  Client client(options);
+  for (int i = 0; i < 6; ++i) client.list_models();  // every subchannel connects
+  v1::RegisterObjectRequest box;
+  box.mutable_primitive()->mutable_box()->mutable_size()->set_x(0.06);
+  box.mutable_primitive()->mutable_box()->mutable_size()->set_y(0.06);
+  box.mutable_primitive()->mutable_box()->mutable_size()->set_z(0.1);
+  // Reaches one replica: the others answer NOT_FOUND and the client registers it again there.
+  const std::string box_id = client.register_object(box);
+
+  const RobotModelPtr robot = load_builtin_robot("allegro_rh");
+  v1::RefineRequest request;
+  request.set_robot_id("allegro_rh");
+  request.set_object_id(box_id);
+  *request.mutable_options() = fast_options(3, 25);
+  for (v1::Candidate& candidate :
+       sampled_candidates(robot, ObjectModel::from_primitive(Primitive::box(Eigen::Vector3d(0.06, 0.06, 0.1))), kCandidates, 5)) {
+    *request.add_candidates() = std::move(candidate);
+  }
+
+  std::vector<v1::GraspResult> results;
+  std::exception_ptr error;
+  std::thread batch([&] {
+    try {
+      results = client.refine_chunked(request, ChunkOptions{kChunk, 6, 8});
+    } catch (...) {
+      error = std::current_exception();
+    }
+  });
+  const int victim = 2;
+  const auto deadline = Clock::now() + std::chrono::seconds(60);
+  while (refined_candidates(metrics_ports[victim]) < static_cast<long>(3 * kChunk) && Clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  const long served_by_victim = refined_candidates(metrics_ports[victim]);
+  EXPECT_GE(served_by_victim, static_cast<long>(3 * kChunk));
+  kill(replicas[victim]->pid(), SIGKILL);
+  batch.join();
+  if (error) std::rethrow_exception(error);
+
+  ASSERT_EQ(results.size(), static_cast<std::size_t>(kCandidates));
+  for (int i = 0; i < kCandidates; ++i) EXPECT_EQ(results[static_cast<std::size_t>(i)].candidate_index(), static_cast<std::uint32_t>(i));
+  const long survivor_a = refined_candidates(metrics_ports[0]);
+  const long survivor_b = refined_candidates(metrics_ports[1]);
+  EXPECT_GT(survivor_a, 0);
+  EXPECT_GT(survivor_b, 0);
+  EXPECT_GE(survivor_a + survivor_b + served_by_victim, kCandidates);
+  std::printf("candidates refined per replica: %ld, %ld, %ld (killed)\n", survivor_a, survivor_b, served_by_victim);
+
+  // The same chunks on one replica give the same results.
+  ClientOptions single_options;
+  single_options.target = replicas[0]->target();
+  Client single(single_options);
+  const std::vector<v1::GraspResult> reference = single.refine_chunked(request, ChunkOptions{kChunk, 2, 1});
+  for (int i = 0; i < kCandidates; ++i) {
+    const v1::GraspResult& got = results[static_cast<std::size_t>(i)];
+    const v1::GraspResult& want = reference[static_cast<std::size_t>(i)];
+    ASSERT_EQ(got.q_size(), want.q_size());
+    for (int k = 0; k < got.q_size(); ++k) EXPECT_EQ(got.q(k), want.q(k)) << "candidate " << i;
+    EXPECT_EQ(got.feasible(), want.feasible());
+  }
+}
+
+TEST(ClientScaleOut, BadTargetListsAreRejectedWithTheField) {
+  ClientOptions options;
+  options.target = "127.0.0.1:1,example.org:2";
+  options.connect_timeout = std::chrono::milliseconds(100);
+  try {
+    Client client(options);
+    FAIL() << "a host name in a replica list was accepted";
+  } catch (const ClientError& e) {
+    EXPECT_EQ(e.code(), grpc::StatusCode::INVALID_ARGUMENT);
+    EXPECT_NE(std::string(e.what()).find("ClientOptions.target"), std::string::npos) << e.what();
+  }
+  options.target = "127.0.0.1:1";
+  options.max_attempts = 9;
+  EXPECT_THROW(Client{options}, ClientError);
 }
 
 }  // namespace

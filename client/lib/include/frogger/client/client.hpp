@@ -32,7 +32,19 @@
 namespace frogger {
 
 struct ClientOptions {
-  std::string target = "127.0.0.1:50051";  ///< HOST:PORT of the server
+  /// Where the server is: HOST:PORT, any gRPC target URI (e.g. dns:///frogger-headless:50051 for
+  /// the replicas behind a Kubernetes headless Service), or a comma-separated list of IP:PORT
+  /// replicas (becomes gRPC's static ipv4:/ipv6: resolver target).
+  std::string target = "127.0.0.1:50051";
+  /// Load balancing over every address the target resolves to: "round_robin" (each call goes to
+  /// the next replica), "pick_first", or empty for automatic: round_robin for a replica list and
+  /// for resolver URIs (dns:///…, which may resolve to many replicas), pick_first for a single
+  /// HOST:PORT (which reconnects at once when its server comes back).
+  std::string load_balancing;
+  /// Attempts per call for UNAVAILABLE (gRPC's transparent retry policy, 1 to 5; 1 = no retry).
+  /// A call that already started on a replica that then dies is not retried by gRPC itself:
+  /// refine_chunked() re-sends such chunks.
+  int max_attempts = 3;
   /// The constructor waits this long for the channel to be ready (ClientError UNAVAILABLE).
   std::chrono::milliseconds connect_timeout{5000};
   /// Deadline of each call (0: none). Refinement calls can take long: size it to the batch.
@@ -41,6 +53,15 @@ struct ClientOptions {
   bool tls = false;        ///< TLS with the system roots, or `root_certificates_pem` when set
   std::string root_certificates_pem;
   int max_message_mb = 256;  ///< send and receive limit (batches of meshes can be large)
+};
+
+/// How refine_chunked() spreads a batch over replicas.
+struct ChunkOptions {
+  std::size_t chunk_size = 16;      ///< candidates per Refine RPC (≥ 1)
+  std::size_t max_concurrent = 4;   ///< RPCs in flight at once (≥ 1)
+  /// Sends of one chunk while it fails with UNAVAILABLE, RESOURCE_EXHAUSTED, ABORTED or NOT_FOUND
+  /// (a replica without the model: it is registered again before each send).
+  int max_attempts = 8;
 };
 
 /// One answer of refine_stream(): the candidate's index (its position in the input) and its
@@ -76,6 +97,14 @@ class Client {
 
   /// One result per candidate, in order.
   std::vector<v1::GraspResult> refine(const v1::RefineRequest& request);
+  /// refine() for large batches on many replicas: the candidates are split into chunks of
+  /// `chunk_size`, each one Refine RPC (so round_robin spreads them), at most `max_concurrent`
+  /// in flight; a chunk whose RPC fails for a transient reason (the replica died, its queue was
+  /// full, it had not seen the model) is sent again, to whichever replica the channel picks. One result per candidate, in
+  /// order, candidate_index global. Results equal refine() of each chunk's own request: the
+  /// per-candidate seeds follow the index within the chunk.
+  std::vector<v1::GraspResult> refine_chunked(const v1::RefineRequest& request, const ChunkOptions& chunks);
+
   /// refine() on a background thread.
   std::future<std::vector<v1::GraspResult>> refine_async(v1::RefineRequest request);
 

@@ -7,6 +7,8 @@
 
 #include <grpcpp/support/status.h>
 
+#include "frogger/v1/status_code_name.h"
+
 namespace frogger {
 
 class ClientError : public std::runtime_error {
@@ -22,8 +24,5 @@ class ClientError : public std::runtime_error {
   grpc::StatusCode code_;
   std::string server_message_;
 };
-
-/// "INVALID_ARGUMENT", "NOT_FOUND", ...
-const char* status_code_name(grpc::StatusCode code);
 
 }  // namespace frogger
