@@ -24,15 +24,17 @@ add_custom_command(
   COMMENT "Generating C++ and gRPC code from frogger/v1/frogger.proto"
   VERBATIM)
 
-add_library(frogger_proto STATIC ${frogger_proto_sources})
+add_library(frogger_proto STATIC ${frogger_proto_sources} frogger/v1/status_code_name.cc)
 # Generated code is not ours to lint: SYSTEM keeps its warnings out of -Werror builds.
 target_include_directories(frogger_proto SYSTEM PUBLIC $<BUILD_INTERFACE:${frogger_proto_out}>
                                                         $<INSTALL_INTERFACE:include>)
+target_include_directories(frogger_proto PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(frogger_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
 set_target_properties(frogger_proto PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The generated headers ship with the C++ client package (client/lib exports the target).
 install(FILES ${frogger_proto_out}/frogger/v1/frogger.pb.h ${frogger_proto_out}/frogger/v1/frogger.grpc.pb.h
+              ${CMAKE_CURRENT_SOURCE_DIR}/frogger/v1/status_code_name.h
         DESTINATION include/frogger/v1 COMPONENT frogger_client)
 
 # The .proto itself ships with the package, for clients in other languages.

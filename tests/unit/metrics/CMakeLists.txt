@@ -17,5 +17,8 @@ frogger_add_test(test_metrics_force_closure_residual SOURCES test_force_closure_
   LIBS frogger_metrics LABELS unit)
 
 # Replaces the global operator new to count allocations: keep it in a binary of its own.
-frogger_add_test(test_metrics_lp_no_allocation SOURCES test_lp_no_allocation.cpp
+frogger_add_test(test_metrics_lp_no_allocation
+  SOURCES test_lp_no_allocation.cpp ${PROJECT_SOURCE_DIR}/tests/support/counting_allocator.cpp
   LIBS frogger_metrics LABELS unit)
+target_include_directories(test_metrics_lp_no_allocation PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_options(test_metrics_lp_no_allocation PRIVATE -Wno-mismatched-new-delete)

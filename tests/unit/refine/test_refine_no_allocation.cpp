@@ -1,57 +1,18 @@
-// No heap allocation per function evaluation in steady state. Replaces the global operator
-// new to count allocations, so it lives in a binary of its own. The collision evaluator (FCL)
+// No heap allocation per function evaluation in steady state. Links the counting operator new
+// (tests/support/counting_allocator.cpp), so it lives in a binary of its own. The collision evaluator (FCL)
 // is measured on its own too, so that an allocation inside a dependency is told apart from one
 // of ours.
 
-#include <atomic>
 #include <cstdio>
-#include <cstdlib>
-#include <new>
 #include <random>
 
 #include <gtest/gtest.h>
 
+#include "counting_allocator.hpp"
 #include "refine/grasp_problem.hpp"
 #include "refine/refiner.hpp"
 #include "refine_test_support.hpp"
 #include "robot/kinematics.hpp"
-
-// AddressSanitizer owns operator new / delete itself (and flags malloc/free pairs crossing its
-// interceptors): under it the counting operators are left out and the tests skip.
-#if defined(__SANITIZE_ADDRESS__)
-#define FROGGER_COUNTING_NEW 0
-#else
-#define FROGGER_COUNTING_NEW 1
-#endif
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-#if FROGGER_COUNTING_NEW
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void* operator new(std::size_t size, std::align_val_t alignment) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  const std::size_t a = static_cast<std::size_t>(alignment);
-  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size, std::align_val_t alignment) {
-  return operator new(size, alignment);
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-#endif
 
 namespace frogger {
 namespace {
@@ -62,7 +23,7 @@ struct Counts {
 };
 
 Counts count_allocations(const std::string& object_name, RefineMethod method) {
-  if (!FROGGER_COUNTING_NEW) return {};
+  if (!test::counting_allocations()) return {};
   RefineOptions options;
   options.method = method;
   const RefineScenePtr scene = test::make_scene("allegro_rh", object_name, options);
@@ -91,14 +52,14 @@ Counts count_allocations(const std::string& object_name, RefineMethod method) {
   for (const auto& q : points) problem.evaluate(q);
 
   Counts counts;
-  long before = g_allocations.load();
+  long before = test::allocation_count();
   for (int repeat = 0; repeat < 3; ++repeat) {
     for (size_t k = 0; k < points.size(); ++k) {
       problem.evaluate(points[k]);
       problem.evaluate(shifted[k]);
     }
   }
-  counts.problem = g_allocations.load() - before;
+  counts.problem = test::allocation_count() - before;
 
   // The collision evaluator alone over the same points.
   CollisionEvaluator collision(scene->collision_scene());
@@ -112,7 +73,7 @@ Counts count_allocations(const std::string& object_name, RefineMethod method) {
       collision.evaluate(kin, g, &dg_dq);
     }
   }
-  before = g_allocations.load();
+  before = test::allocation_count();
   for (int repeat = 0; repeat < 3; ++repeat) {
     for (size_t k = 0; k < points.size(); ++k) {  // the problem's exact sequence
       for (const Eigen::VectorXd* q : {&points[k], &shifted[k]}) {
@@ -121,7 +82,7 @@ Counts count_allocations(const std::string& object_name, RefineMethod method) {
       }
     }
   }
-  counts.collision_only = g_allocations.load() - before;
+  counts.collision_only = test::allocation_count() - before;
   std::printf("[%s %s] allocations in %d evaluations: problem %ld, collision alone %ld\n",
               object_name.c_str(), to_string(method), 6 * static_cast<int>(points.size()),
               counts.problem, counts.collision_only);
@@ -129,7 +90,7 @@ Counts count_allocations(const std::string& object_name, RefineMethod method) {
 }
 
 TEST(RefineNoAllocation, FroggerEvaluationsOnPrimitive) {
-  if (!FROGGER_COUNTING_NEW) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
+  if (!test::counting_allocations()) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
   const Counts counts = count_allocations("analytic_box", RefineMethod::kFrogger);
   // Everything else (kinematics, SDF, wrench matrix, LP, chain rule) is allocation-free; what
   // remains is inside the collision evaluator (FCL's GJK/EPA), reported by the printout.
@@ -137,19 +98,19 @@ TEST(RefineNoAllocation, FroggerEvaluationsOnPrimitive) {
 }
 
 TEST(RefineNoAllocation, FroggerEvaluationsOnMesh) {
-  if (!FROGGER_COUNTING_NEW) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
+  if (!test::counting_allocations()) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
   const Counts counts = count_allocations("box", RefineMethod::kFrogger);
   EXPECT_EQ(counts.problem - counts.collision_only, 0);
 }
 
 TEST(RefineNoAllocation, WuEvaluations) {
-  if (!FROGGER_COUNTING_NEW) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
+  if (!test::counting_allocations()) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
   const Counts counts = count_allocations("analytic_sphere", RefineMethod::kWu);
   EXPECT_EQ(counts.problem - counts.collision_only, 0);
 }
 
 TEST(RefineNoAllocation, ReportsWholeSolve) {
-  if (!FROGGER_COUNTING_NEW) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
+  if (!test::counting_allocations()) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
   const RefineScenePtr scene = test::make_scene("allegro_rh", "analytic_sphere");
   const HeuristicSampler sampler = make_sampler(*scene, test::reproducible_sampler_options());
   SamplerWorkspace sampler_workspace(scene->robot());
@@ -157,9 +118,9 @@ TEST(RefineNoAllocation, ReportsWholeSolve) {
   const InitialGuess guess = sampler.sample(rng, sampler_workspace);
   RefineWorkspace workspace(scene);
   refine(workspace, guess.q, guess.base.q_WB.toRotationMatrix());
-  const long before = g_allocations.load();
+  const long before = test::allocation_count();
   const RefineResult result = refine(workspace, guess.q, guess.base.q_WB.toRotationMatrix());
-  const long per_solve = g_allocations.load() - before;
+  const long per_solve = test::allocation_count() - before;
   std::printf("[whole solve] %ld allocations for %d evaluations (NLopt's SLSQP work arrays, "
               "validation with qhull and exact collision distances)\n",
               per_solve, result.evaluations);
