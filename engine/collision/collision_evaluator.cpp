@@ -4,13 +4,14 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
 
 #include "collision/gjk_distance.hpp"
 #include "collision/lowest_point.hpp"
-#include "collision/shape_sampling.hpp"
 #include "collision/sphere_cover.hpp"
 #include "common/error.hpp"
 #include "robot/kinematics.hpp"
@@ -21,9 +22,8 @@ namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // Below this separation of the witness points the normal is taken from the pair's history.
 constexpr double kDegenerateSeparation = 1e-9;
-// Exact check: sampling of shapes overlapping a mesh object (finer than the solver's).
-constexpr double kExactSampleSpacing = 1e-3;
-constexpr int kExactMaxSampleDivisions = 40;
+// Exact check: shapes at least this far from a mesh object by the SDF bound report the bound.
+constexpr double kExactCheckFarDistance = 0.01;
 // Exact check: value reported for geometries that intersect with no measurable depth.
 constexpr double kTouchingOverlap = -1e-12;
 
@@ -183,19 +183,36 @@ void CollisionEvaluator::sphere_object_distance(int shape, ShapeDistance& out) c
   out.shape_a = shape;
 }
 
-void CollisionEvaluator::sampled_penetration(int shape, const std::vector<Eigen::Vector3d>& samples_G,
-                                             ShapeDistance& out) const {
+void CollisionEvaluator::sampled_penetration(int shape, ShapeDistance& out) const {
   const CollisionScene& scene = *scene_;
   const ObjectModel& object = *scene.object();
+  const ShapeCollisionData& data = scene.shapes()[static_cast<size_t>(shape)];
+  const PenetrationSamples& fine = data.penetration_samples;
   const Eigen::Isometry3d X_OG = scene.X_OW() * X_WG_[static_cast<size_t>(shape)];
+  // Coarse samples first, then only the groups of fine samples that could hold a deeper point
+  // (s(fine) ≥ s(coarse) − radius): the same minimum as querying every fine sample.
+  const std::size_t num_coarse = data.surface_samples_G.size();
+  std::vector<std::pair<double, std::size_t>> coarse(num_coarse);
   double deepest = kInfinity;
   Eigen::Vector3d p_O_deepest = X_OG.translation();
-  for (const Eigen::Vector3d& p_G : samples_G) {
-    const Eigen::Vector3d p_O = X_OG * p_G;
-    const double s = object.signed_distance(p_O);
-    if (s < deepest) {
-      deepest = s;
+  for (std::size_t c = 0; c < num_coarse; ++c) {
+    const Eigen::Vector3d p_O = X_OG * data.surface_samples_G[c];
+    coarse[c] = {object.signed_distance(p_O), c};
+    if (coarse[c].first < deepest) {
+      deepest = coarse[c].first;
       p_O_deepest = p_O;
+    }
+  }
+  std::sort(coarse.begin(), coarse.end());
+  for (const auto& [value, c] : coarse) {
+    if (value - fine.group_radius[c] >= deepest) break;  // sorted: no later group can do better
+    for (int f = fine.group_begin[c]; f < fine.group_begin[c + 1]; ++f) {
+      const Eigen::Vector3d p_O = X_OG * fine.fine_G[static_cast<size_t>(f)];
+      const double s = object.signed_distance(p_O);
+      if (s < deepest) {
+        deepest = s;
+        p_O_deepest = p_O;
+      }
     }
   }
   SdfResult sdf;
@@ -407,20 +424,28 @@ void CollisionEvaluator::exact_signed_distances(const KinematicsData& kin,
                                                             scene.object_geometry().get(), scene.X_WO()));
             break;
           }
-          // Mesh object: collide() on the full mesh decides overlap; apart, the BVH distance
-          // is exact (with the inside test for a shape that touches no triangle).
+          // Mesh object. The SDF is 1-Lipschitz: no point of the shape is closer to the surface
+          // than s(c) − r (c, r: the shape's bounding sphere). Pairs that far cannot violate
+          // any clearance, and FCL's BVH distance is most of the check's time: report the bound.
+          const Eigen::Vector3d center_W = X_WG_[ua] * data.aabb_center_G;
+          const double bound = scene.object()->signed_distance(scene.X_OW() * center_W) -
+                               data.aabb_half_extents_G.norm();
+          if (bound >= kExactCheckFarDistance) {
+            value = std::min(value, bound);
+            break;
+          }
+          // Closer: collide() on the full mesh decides overlap; apart, the BVH distance is exact
+          // (with the inside test for a shape that touches no triangle).
           fcl::CollisionRequestd request(1000, true);
           fcl::CollisionResultd result;
           fcl::collide(scene.object_geometry().get(), to_fcl(scene.X_WO()),
                        data.shape->geometry.get(), to_fcl(X_WG_[ua]), request, result);
-          const std::vector<Eigen::Vector3d> samples =
-              sample_shape_surface(*data.shape, kExactSampleSpacing, kExactMaxSampleDivisions);
           if (result.isCollision()) {
             double depth = 0.0;
             for (size_t c = 0; c < result.numContacts(); ++c) {
               depth = std::max(depth, result.getContact(c).penetration_depth);
             }
-            sampled_penetration(sa, samples, d);
+            sampled_penetration(sa, d);
             value = std::min(value, std::min({d.phi, -depth, kTouchingOverlap}));
             break;
           }
@@ -432,7 +457,7 @@ void CollisionEvaluator::exact_signed_distances(const KinematicsData& kin,
           const bool inside = scene.object()->signed_distance(
                                   scene.X_OW() * (X_WG_[ua] * data.aabb_center_G)) < 0.0;
           if (inside) {
-            sampled_penetration(sa, samples, d);
+            sampled_penetration(sa, d);
             value = std::min(value, std::min(d.phi, kTouchingOverlap));
           } else {
             value = std::min(value, distance_result.min_distance);

@@ -57,8 +57,10 @@ class CollisionEvaluator {
 
   /// Independent check at a configuration (after forward_kinematics): φ_k for every pair on the
   /// exact geometry without the activation cut-off. Exact for positive distances; negative
-  /// whenever the geometries intersect (FCL collide() on the full object). phi must have
-  /// num_constraints entries. Slow; for validation, not for the solver.
+  /// whenever the geometries intersect (FCL collide() on the full object). Exception: a shape
+  /// whose bounding sphere is ≥ 1 cm from a mesh object by its SDF reports that lower bound
+  /// (≥ 1 cm, so clear of any clearance either way). phi must have num_constraints entries.
+  /// Slow; for validation, not for the solver.
   void exact_signed_distances(const KinematicsData& kin, Eigen::Ref<Eigen::VectorXd> phi);
 
  private:
@@ -88,8 +90,7 @@ class CollisionEvaluator {
   /// Non-sphere shape vs a mesh object through its sphere cover (+∞ when not below cutoff).
   void cover_object_distance(int shape, double cutoff, ShapeDistance& out);
   /// Penetration estimate: the sample with the smallest SDF value (clamped to ≤ 0).
-  void sampled_penetration(int shape, const std::vector<Eigen::Vector3d>& samples_G,
-                           ShapeDistance& out) const;
+  void sampled_penetration(int shape, ShapeDistance& out) const;
   /// Shape vs the table plane z = 0: its lowest point, exact.
   void table_distance(int shape, ShapeDistance& out) const;
 

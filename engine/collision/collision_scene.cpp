@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <string>
 
@@ -17,6 +18,38 @@ namespace {
 // large arm links, which never touch the object in a grasp.
 constexpr double kSampleSpacing = 4e-3;
 constexpr int kMaxSampleDivisions = 6;
+// The exact check's finer sampling of shapes overlapping a mesh object.
+constexpr double kExactSampleSpacing = 1e-3;
+constexpr int kExactMaxSampleDivisions = 40;
+
+PenetrationSamples group_fine_samples(const CollisionShape& shape, const std::vector<Eigen::Vector3d>& coarse_G) {
+  const std::vector<Eigen::Vector3d> fine = sample_shape_surface(shape, kExactSampleSpacing, kExactMaxSampleDivisions);
+  std::vector<std::vector<int>> members(coarse_G.size());
+  for (std::size_t f = 0; f < fine.size(); ++f) {
+    std::size_t nearest = 0;
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t c = 0; c < coarse_G.size(); ++c) {
+      const double d2 = (fine[f] - coarse_G[c]).squaredNorm();
+      if (d2 < best) {
+        best = d2;
+        nearest = c;
+      }
+    }
+    members[nearest].push_back(static_cast<int>(f));
+  }
+  PenetrationSamples out;
+  out.group_begin.push_back(0);
+  for (std::size_t c = 0; c < coarse_G.size(); ++c) {
+    double radius = 0.0;
+    for (const int f : members[c]) {
+      out.fine_G.push_back(fine[static_cast<std::size_t>(f)]);
+      radius = std::max(radius, (fine[static_cast<std::size_t>(f)] - coarse_G[c]).norm());
+    }
+    out.group_begin.push_back(static_cast<int>(out.fine_G.size()));
+    out.group_radius.push_back(radius);
+  }
+  return out;
+}
 
 void validate(const CollisionSettings& s) {
   const auto finite = [](double v) { return std::isfinite(v); };
@@ -87,6 +120,7 @@ CollisionScene::CollisionScene(RobotModelPtr robot, std::shared_ptr<const Object
     if (object_is_mesh_) {
       for (ShapeCollisionData& data : shapes_) {
         if (data.shape->type == ShapeType::kSphere) continue;  // queried exactly
+        data.penetration_samples = group_fine_samples(*data.shape, data.surface_samples_G);
         data.sphere_cover = build_sphere_cover(*data.shape, SphereCoverSettings{});
         max_cover_bulge_ = std::max(max_cover_bulge_, data.sphere_cover.bulge);
       }

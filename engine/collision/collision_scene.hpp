@@ -21,6 +21,17 @@
 namespace frogger {
 
 /// Derived data of one robot collision shape (geometry frame G on link L).
+/// The exact check's surface samples of a shape (1 mm apart, at most 40 divisions per edge),
+/// grouped under their nearest coarse sample (ShapeCollisionData::surface_samples_G): group c is
+/// fine_G[group_begin[c], group_begin[c + 1]) and lies within group_radius[c] of coarse sample c.
+/// The SDF is 1-Lipschitz, so a group whose coarse value minus its radius cannot beat the best
+/// value found needs no query (CollisionEvaluator::sampled_penetration).
+struct PenetrationSamples {
+  std::vector<Eigen::Vector3d> fine_G;
+  std::vector<int> group_begin;  ///< one more entry than there are coarse samples
+  std::vector<double> group_radius;
+};
+
 struct ShapeCollisionData {
   int link = -1;
   const CollisionShape* shape = nullptr;  ///< owned by the RobotModel (kept alive by the scene)
@@ -30,6 +41,8 @@ struct ShapeCollisionData {
   /// Points on the shape's surface in G (vertices, edge and face points, ~4 mm apart), for
   /// diagnostics; evaluate() queries sphere_cover instead.
   std::vector<Eigen::Vector3d> surface_samples_G;
+  /// Built only when the object is a mesh: the exact check's samples.
+  PenetrationSamples penetration_samples;
   /// Support mapping of the shape in G, for GJK (gjk_distance.hpp).
   ConvexSupport support;
   /// Conservative sphere cover of the shape (built only when the object is a mesh): what

@@ -134,8 +134,10 @@ TEST_P(HandCollision, ExactSignedDistancesAgreeWithBruteForce) {
                                 robot->link(pair.link_a).name;
       if (brute > kSamplingError) {
         ++separated;
-        // Apart: exact, so at most the sampled minimum and within the sampling error of it.
+        // Apart: exact, so at most the sampled minimum and within the sampling error of it —
+        // except on mesh objects for shapes ≥ 1 cm away, which report a lower bound ≥ 1 cm.
         EXPECT_LE(phi[k], brute + 1e-6) << where;
+        if (scene->object_is_mesh() && phi[k] >= 0.01) continue;
         EXPECT_GE(phi[k], brute - kSamplingError) << where;
       } else if (brute < -kSamplingError) {
         ++overlaps;
@@ -174,7 +176,9 @@ TEST_P(HandCollision, EvaluateAgreesWithTheExactCheckWhereItIsExact) {
         EXPECT_LE(g[k], -pair.required_distance + 1e-12);  // reported as overlapping
       } else if (mesh_object) {
         // Sphere covers (test_sphere_cover): never above the exact value, within the bulge of
-        // it while closer than cover_detail_distance.
+        // it while closer than cover_detail_distance. (The check reports a lower bound for
+        // shapes ≥ 1 cm away: nothing to compare there.)
+        if (phi[k] >= 0.01) continue;
         EXPECT_LE(g[k], expected + 1e-9) << c.name << " trial " << trial << " pair " << k;
         if (phi[k] < settings.cover_detail_distance) {
           EXPECT_GE(g[k], expected - scene->max_cover_bulge() - 1e-9) << c.name << " pair " << k;
