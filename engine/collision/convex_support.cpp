@@ -50,37 +50,28 @@ Eigen::Vector3d ConvexSupport::support(const Eigen::Vector3d& d) const {
 }
 
 ConvexSupport convex_support(const CollisionShape& shape) {
-  ConvexSupport s;
   switch (shape.type) {
+    // The primitives' mappings, without their constructors' checks (the URDF was validated).
     case ShapeType::kSphere:
-      s.kind = ConvexSupport::Kind::kPoint;
-      s.margin = shape.radius;
-      break;
+      return convex_support(Primitive{.shape = PrimitiveShape::kSphere, .radius = shape.radius});
     case ShapeType::kCapsule:
-      s.kind = ConvexSupport::Kind::kSegment;
-      s.half_length = 0.5 * shape.length;
-      s.margin = shape.radius;
-      break;
+      return convex_support(
+          Primitive{.shape = PrimitiveShape::kCapsule, .radius = shape.radius, .length = shape.length});
     case ShapeType::kBox:
-      s.kind = ConvexSupport::Kind::kBox;
-      s.half_extents = 0.5 * shape.box_size;
-      break;
+      return convex_support(Primitive{.shape = PrimitiveShape::kBox, .size = shape.box_size});
     case ShapeType::kCylinder:
-      s.kind = ConvexSupport::Kind::kCylinder;
-      s.radius = shape.radius;
-      s.half_length = 0.5 * shape.length;
-      break;
-    case ShapeType::kConvexMesh: {
-      require(shape.hull_vertices != nullptr && !shape.hull_vertices->empty(),
-              "convex support: convex mesh shape '" + shape.name + "' has no hull vertices");
-      s.kind = ConvexSupport::Kind::kVertices;
-      s.vertices = shape.hull_vertices.get();
-      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-      for (const Eigen::Vector3d& v : *s.vertices) mean += v;
-      s.interior_point = mean / static_cast<double>(s.vertices->size());
-      break;
-    }
+      return convex_support(
+          Primitive{.shape = PrimitiveShape::kCylinder, .radius = shape.radius, .length = shape.length});
+    case ShapeType::kConvexMesh: break;
   }
+  require(shape.hull_vertices != nullptr && !shape.hull_vertices->empty(),
+          "convex support: convex mesh shape '" + shape.name + "' has no hull vertices");
+  ConvexSupport s;
+  s.kind = ConvexSupport::Kind::kVertices;
+  s.vertices = shape.hull_vertices.get();
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& v : *s.vertices) mean += v;
+  s.interior_point = mean / static_cast<double>(s.vertices->size());
   return s;
 }
 

@@ -19,6 +19,7 @@ frogger_add_test(test_cli_end_to_end
   LIBS nlohmann_json::nlohmann_json
   LABELS integration)
 target_compile_definitions(test_cli_end_to_end PRIVATE FROGGER_CLI_BINARY="$<TARGET_FILE:frogger>")
+target_include_directories(test_cli_end_to_end PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 add_dependencies(test_cli_end_to_end frogger)
 if(FROGGER_BUILD_BENCHMARKS)
   target_compile_definitions(test_cli_end_to_end PRIVATE

@@ -241,8 +241,11 @@ TEST(MeshCover, EvaluateIsConservativeAndWithinTheBulgeOfTheExactCheck) {
                                   " link " + robot->link(pair.link_a).name;
         if (phi[k] > 0.0) {
           ++separated;
-          // FCL's BVH distance and our SDF agree to rounding on the same mesh.
-          EXPECT_LE(solver, exact + 1e-9) << where;
+          // FCL's BVH distance and our SDF agree to rounding on the same mesh (the check
+          // reports a lower bound instead for shapes >= 1 cm away: no upper bound there).
+          if (phi[k] < 0.01) {
+            EXPECT_LE(solver, exact + 1e-9) << where;
+          }
           // Within the bulge where the cover is resolved fully; coarser (still below) beyond.
           if (exact < settings.cover_detail_distance) {
             EXPECT_GE(solver, exact - scene->max_cover_bulge() - 1e-9) << where;

@@ -88,5 +88,6 @@ if(TARGET frogger_client AND TARGET frogger)
     LABELS integration)
   target_compile_definitions(test_cli_remote PRIVATE
     FROGGER_SERVER_BINARY="$<TARGET_FILE:frogger-server>" FROGGER_CLI_BINARY="$<TARGET_FILE:frogger>")
+  target_include_directories(test_cli_remote PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   add_dependencies(test_cli_remote frogger-server frogger)
 endif()

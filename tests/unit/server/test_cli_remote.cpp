@@ -4,15 +4,15 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
+
+#include "run_command.hpp"
 
 #include "server_process.hpp"
 
@@ -22,20 +22,10 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using frogger::testing::ServerProcess;
 
-struct RunResult {
-  int exit_status = -1;
-  std::string output;  ///< stdout and stderr together
-};
+using frogger::test::RunResult;
 
 RunResult run(const std::string& arguments) {
-  RunResult result;
-  FILE* pipe = popen((std::string(FROGGER_CLI_BINARY) + " " + arguments + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return result;
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), static_cast<int>(buffer.size()), pipe) != nullptr) result.output += buffer.data();
-  const int status = pclose(pipe);
-  result.exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
+  return frogger::test::run_command(std::string(FROGGER_CLI_BINARY) + " " + arguments);
 }
 
 nlohmann::json read_json(const fs::path& path) {
