@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The README's main job: installs dependencies, builds (Release), starts frogger-server on a free
 # loopback port with its built-in models, refines a batch of 64 sampled candidates on a built-in
-# object through the server (`frogger remote-refine`), prints the summary and stops the server
+# object through the server (`frogger refine --server`), prints the summary and stops the server
 # with SIGTERM (which must exit 0).
 #
 # Environment: FROGGER_DEMO_ROBOT (allegro_rh), FROGGER_DEMO_OBJECT (box), FROGGER_DEMO_N (64),
@@ -43,7 +43,7 @@ done
 echo "demo: frogger-server (pid $server_pid, $threads worker threads) listening on $target"
 
 "$bin/client/cli/frogger" health --server "$target"
-"$bin/client/cli/frogger" remote-refine --server "$target" --robot "$robot" --object "$object" \
+"$bin/client/cli/frogger" refine --server "$target" --robot "$robot" --object "$object" \
   --n "$count" --seed 0
 
 kill -TERM "$server_pid"
