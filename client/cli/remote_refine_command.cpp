@@ -153,8 +153,10 @@ int run_remote_refine(const RemoteRefineOptions& o) {
         quality.push_back(result.normalized_min_weight());
       }
     }
+    std::ostringstream median_quality;
+    median_quality << std::fixed << std::setprecision(3) << median(quality);
     std::cout << std::fixed << std::setprecision(4) << "summary: feasible " << feasible << "/" << results.size()
-              << ", median m*l* " << (quality.empty() ? std::string("-") : std::to_string(median(quality)))
+              << ", median m*l* " << (quality.empty() ? std::string("-") : median_quality.str())
               << " (feasible), median time per candidate " << median(times) << " s, throughput "
               << std::setprecision(2) << static_cast<double>(results.size()) / wall_s << " candidates/s ("
               << std::setprecision(3) << wall_s << " s wall)\n";
