@@ -68,6 +68,26 @@ GraspFile parse_grasp_file(const nlohmann::json& document, const std::string& so
       try {
         grasp.q = numbers(record.value("q", nlohmann::json()), "q");
         if (local) grasp.R_ref = rotation_rows(record.value("R_ref", nlohmann::json()), "R_ref");
+        if (record.contains("feasible")) {
+          require(record["feasible"].is_boolean(), "feasible: not a boolean");
+          grasp.feasible = record["feasible"].get<bool>();
+        }
+        const char* quality = local ? "l_norm" : "normalized_min_weight";
+        if (record.contains(quality) && record[quality].is_number()) grasp.l_norm = record[quality].get<double>();
+        if (local && record.contains("contacts")) {
+          const nlohmann::json& contacts = record["contacts"];
+          require(contacts.is_array(), "contacts: not an array");
+          grasp.contact_points_O.resize(3, static_cast<Eigen::Index>(contacts.size()));
+          grasp.contact_normals_O.resize(3, static_cast<Eigen::Index>(contacts.size()));
+          for (std::size_t k = 0; k < contacts.size(); ++k) {
+            const std::string at = "contacts[" + std::to_string(k) + "].";
+            const Eigen::VectorXd p = numbers(contacts[k].value("p_O", nlohmann::json()), at + "p_O");
+            const Eigen::VectorXd n = numbers(contacts[k].value("n_O", nlohmann::json()), at + "n_O");
+            require(p.size() == 3 && n.size() == 3, at + "p_O / n_O: need 3 entries each");
+            grasp.contact_points_O.col(static_cast<Eigen::Index>(k)) = p;
+            grasp.contact_normals_O.col(static_cast<Eigen::Index>(k)) = n;
+          }
+        }
       } catch (const InputError& e) {
         throw InputError(where + e.what());
       }

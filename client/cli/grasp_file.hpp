@@ -12,10 +12,15 @@
 
 namespace frogger::cli {
 
+/// One saved grasp (also what `frogger simulate` / `render` read, see sim_support.hpp).
 struct SavedGrasp {
   int index = 0;                                    ///< trial or candidate index in the file
+  bool feasible = false;                            ///< as recorded (false when absent)
   Eigen::VectorXd q;                                ///< robot's canonical order
   Eigen::Matrix3d R_ref = Eigen::Matrix3d::Identity();  ///< chart of q's base rotation
+  double l_norm = 0.0;                              ///< m·l* as recorded (0 when absent)
+  Eigen::Matrix3Xd contact_points_O;                ///< 3 × nc as recorded (empty when absent)
+  Eigen::Matrix3Xd contact_normals_O;               ///< inward, 3 × nc
 };
 
 struct GraspFile {

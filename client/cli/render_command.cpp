@@ -32,7 +32,7 @@ int run_render(const RenderCommandOptions& o) {
     // Default: the first feasible trial, else trial 0.
     const SavedGrasp* grasp = nullptr;
     for (const SavedGrasp& g : saved.grasps) {
-      if (o.trial >= 0 ? g.trial == o.trial : g.feasible) {
+      if (o.trial >= 0 ? g.index == o.trial : g.feasible) {
         grasp = &g;
         break;
       }
@@ -60,7 +60,7 @@ int run_render(const RenderCommandOptions& o) {
       export_grasp_gltf(*saved.robot, grasp->q, grasp->R_ref, *saved.object, saved.X_WO, points_W, o.glb_path);
       std::cout << "wrote " << o.glb_path << "\n";
     }
-    std::cout << "frogger render: trial " << grasp->trial << " (" << (grasp->feasible ? "feasible" : "infeasible")
+    std::cout << "frogger render: trial " << grasp->index << " (" << (grasp->feasible ? "feasible" : "infeasible")
               << ") of " << saved.robot->name() << " on " << saved.object->name() << ", " << options.views.size()
               << " views" << (o.png_path.empty() ? "" : "; wrote " + o.png_path) << "\n";
     return 0;

@@ -136,34 +136,13 @@ SavedResults load_saved_results(const std::string& path, const std::string& robo
     require(q_WO.size() == 4 && q_WO.norm() > 0.0, path + ": X_WO.q_WO_wxyz: needs a non-zero quaternion");
     saved.X_WO.translation() = p_WO;
     saved.X_WO.linear() = Eigen::Quaterniond(q_WO[0], q_WO[1], q_WO[2], q_WO[3]).normalized().toRotationMatrix();
-    const nlohmann::json& trials = field(document, "trials", path);
-    require(trials.is_array(), path + ": trials: not an array");
-    for (size_t i = 0; i < trials.size(); ++i) {
-      const std::string where = path + ": trials[" + std::to_string(i) + "]";
-      const nlohmann::json& t = trials[i];
-      SavedGrasp grasp;
-      grasp.trial = t.value("trial", static_cast<int>(i));
-      grasp.feasible = field(t, "feasible", where).get<bool>();
-      grasp.q = vector_field(field(t, "q", where), where + ".q");
-      require(grasp.q.size() == saved.robot->nq(), where + ".q: has " + std::to_string(grasp.q.size()) +
-                                                       " entries, robot '" + saved.robot->name() + "' has nq = " +
-                                                       std::to_string(saved.robot->nq()));
-      const nlohmann::json& rows = field(t, "R_ref", where);
-      require(rows.is_array() && rows.size() == 3, where + ".R_ref: needs 3 rows");
-      for (int r = 0; r < 3; ++r) {
-        grasp.R_ref.row(r) = point_field(rows[static_cast<size_t>(r)], where + ".R_ref").transpose();
-      }
-      if (t.contains("l_norm") && t["l_norm"].is_number()) grasp.l_norm = t["l_norm"].get<double>();
-      if (t.contains("contacts") && t["contacts"].is_array()) {
-        const nlohmann::json& contacts = t["contacts"];
-        grasp.contact_points_O.resize(3, static_cast<Eigen::Index>(contacts.size()));
-        grasp.contact_normals_O.resize(3, static_cast<Eigen::Index>(contacts.size()));
-        for (size_t k = 0; k < contacts.size(); ++k) {
-          grasp.contact_points_O.col(static_cast<Eigen::Index>(k)) = point_field(field(contacts[k], "p_O", where), where + ".contacts.p_O");
-          grasp.contact_normals_O.col(static_cast<Eigen::Index>(k)) = point_field(field(contacts[k], "n_O", where), where + ".contacts.n_O");
-        }
-      }
-      saved.grasps.push_back(std::move(grasp));
+    // The grasps themselves as every command reads them (grasp_file.hpp).
+    require(document.contains("trials"), path + ": trials: missing (a file of `frogger refine --json`)");
+    saved.grasps = parse_grasp_file(document, path).grasps;
+    for (const SavedGrasp& grasp : saved.grasps) {
+      require(grasp.q.size() == saved.robot->nq(),
+              path + ": trials[" + std::to_string(grasp.index) + "].q: has " + std::to_string(grasp.q.size()) +
+                  " entries, robot '" + saved.robot->name() + "' has nq = " + std::to_string(saved.robot->nq()));
     }
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path + ": unexpected content (" + e.what() + ")");

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "grasp_file.hpp"
 #include "object/object_model.hpp"
 #include "robot/robot_model.hpp"
 #include "sim/grasp_simulation.hpp"
@@ -34,17 +35,6 @@ nlohmann::json simulation_json(const GraspSimulationResult& result);
 
 /// The options that define the protocol, for reports.
 nlohmann::json sim_options_json(const SimOptions& options);
-
-/// One grasp read back from a results file.
-struct SavedGrasp {
-  int trial = 0;
-  bool feasible = false;
-  Eigen::VectorXd q;
-  Eigen::Matrix3d R_ref = Eigen::Matrix3d::Identity();
-  double l_norm = 0.0;
-  Eigen::Matrix3Xd contact_points_O;   ///< 3 × nc
-  Eigen::Matrix3Xd contact_normals_O;  ///< inward, 3 × nc
-};
 
 /// What `frogger refine --json` wrote: the robot (builtin name or hand spec path as recorded,
 /// or `robot_override` when given), the object rebuilt from its spec and scale, X_WO, trials.

@@ -37,13 +37,13 @@ int run_simulate(SimulateCommandOptions o) {
     nlohmann::json records = nlohmann::json::array();
     int simulated = 0, shaky = 0, gravity = 0;
     for (const SavedGrasp& grasp : saved.grasps) {
-      if (o.trial >= 0 ? grasp.trial != o.trial : (!o.all && !grasp.feasible)) continue;
+      if (o.trial >= 0 ? grasp.index != o.trial : (!o.all && !grasp.feasible)) continue;
       const SimScene scene(grasp_scene_spec(saved.robot, saved.object, geometry, saved.X_WO, grasp.q, grasp.R_ref, o.sim));
       const GraspSimulationResult r = simulate_grasp(scene);
       ++simulated;
       shaky += r.shaky_pickup.success ? 1 : 0;
       gravity += r.gravity_success ? 1 : 0;
-      std::cout << std::setw(5) << grasp.trial << std::setw(7) << std::fixed << std::setprecision(3) << grasp.l_norm
+      std::cout << std::setw(5) << grasp.index << std::setw(7) << std::fixed << std::setprecision(3) << grasp.l_norm
                 << std::setw(9) << r.fingertips_in_contact << std::setw(8) << (r.shaky_pickup.success ? "yes" : "no")
                 << std::setw(10) << std::setprecision(1) << 1e3 * r.shaky_pickup.max_translation_m << std::setw(11)
                 << r.shaky_pickup.max_rotation_rad * 180.0 / 3.14159265358979 << std::setw(10)
@@ -51,7 +51,7 @@ int run_simulate(SimulateCommandOptions o) {
                 << (o.sim.run_gravity_test ? std::to_string(r.gravity_successes) + "/6" : "-") << std::setw(9)
                 << std::setprecision(2) << r.wall_time_s << "\n";
       nlohmann::json record = simulation_json(r);
-      record["trial"] = grasp.trial;
+      record["trial"] = grasp.index;
       record["feasible"] = grasp.feasible;
       records.push_back(std::move(record));
     }
