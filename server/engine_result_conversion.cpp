@@ -18,29 +18,7 @@ void fill_vector3(const Eigen::Vector3d& value, v1::Vector3* out) {
 }
 }  // namespace
 
-const char* to_string(EpsilonStatus status) {
-  switch (status) {
-    case EpsilonStatus::kForceClosure: return "force_closure";
-    case EpsilonStatus::kNotForceClosure: return "not_force_closure";
-    case EpsilonStatus::kNotFullDimensional: return "not_full_dimensional";
-    case EpsilonStatus::kQhullFailure: return "qhull_failure";
-  }
-  return "unknown";
-}
 
-Eigen::VectorXd absolute_q(const RobotModel& robot, const Eigen::VectorXd& q,
-                           const Eigen::Matrix3d& R_ref) {
-  Eigen::VectorXd out = q;
-  if (!robot.has_floating_base() || q.size() < 6) return out;
-  const Eigen::Vector3d omega = q.segment<3>(3);
-  const double angle = omega.norm();
-  const Eigen::Matrix3d R_chart =
-      angle > 0.0 ? Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix()
-                  : Eigen::Matrix3d::Identity();
-  const Eigen::AngleAxisd R_WB(R_chart * R_ref);
-  out.segment<3>(3) = R_WB.angle() * R_WB.axis();
-  return out;
-}
 
 void fill_evaluation(const RobotModel& robot, const GraspEvaluation& e, v1::GraspResult* result) {
   result->set_feasible(e.feasible);

@@ -7,14 +7,13 @@
 #include "frogger/v1/frogger.pb.h"
 #include "refine/grasp_validation.hpp"
 #include "refine/refine_result.hpp"
+#include "robot/base_pose.hpp"
 #include "robot/robot_model.hpp"
 
 namespace frogger::server {
 
-/// q with its base rotation vector re-expressed from the chart R_ref to the world:
-/// ω_abs = log(exp([ω]×) R_ref). Joints and base position unchanged; fixed base: q itself.
-Eigen::VectorXd absolute_q(const RobotModel& robot, const Eigen::VectorXd& q,
-                           const Eigen::Matrix3d& R_ref);
+/// The engine's absolute_q (robot/base_pose.hpp), kept under its server name.
+using frogger::absolute_q;
 
 /// Feasibility, violations, m·l*, ε and contacts (object frame) of an evaluation.
 void fill_evaluation(const RobotModel& robot, const GraspEvaluation& evaluation,
@@ -23,7 +22,5 @@ void fill_evaluation(const RobotModel& robot, const GraspEvaluation& evaluation,
 /// Everything a RefineResult carries: q*, X_WB, the evaluation, NLopt status and counters.
 void fill_refine_result(const RobotModel& robot, const RefineResult& refined,
                         frogger::v1::GraspResult* result);
-
-const char* to_string(EpsilonStatus status);
 
 }  // namespace frogger::server

@@ -9,6 +9,7 @@
 #include "common/error.hpp"
 #include "object/builtin_objects.hpp"
 #include "object_spec.hpp"
+#include "robot/base_pose.hpp"
 #include "robot/builtin_robots.hpp"
 
 namespace frogger::cli {
@@ -73,15 +74,7 @@ void fill_pose(const Eigen::Isometry3d& X, v1::Pose* pose) {
 }
 
 std::vector<double> canonical_q(const RobotModel& robot, const Eigen::VectorXd& q_chart, const Eigen::Matrix3d& R_ref) {
-  Eigen::VectorXd q = q_chart;
-  if (robot.has_floating_base()) {
-    const Eigen::Vector3d omega = q.segment<3>(3);
-    const double angle = omega.norm();
-    const Eigen::Matrix3d R_chart =
-        angle > 0.0 ? Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix() : Eigen::Matrix3d::Identity();
-    const Eigen::AngleAxisd R_WB(R_chart * R_ref);
-    q.segment<3>(3) = R_WB.angle() * R_WB.axis();
-  }
+  const Eigen::VectorXd q = absolute_q(robot, q_chart, R_ref);
   return {q.data(), q.data() + q.size()};
 }
 

@@ -17,15 +17,6 @@ nlohmann::json point_json(const Eigen::Vector3d& p) {
   return nlohmann::json::array({number_json(p.x()), number_json(p.y()), number_json(p.z())});
 }
 
-const char* epsilon_status_name(EpsilonStatus status) {
-  switch (status) {
-    case EpsilonStatus::kForceClosure: return "force_closure";
-    case EpsilonStatus::kNotForceClosure: return "not_force_closure";
-    case EpsilonStatus::kNotFullDimensional: return "not_full_dimensional";
-    case EpsilonStatus::kQhullFailure: return "qhull_failure";
-  }
-  return "unknown";
-}
 
 }  // namespace
 
@@ -59,7 +50,7 @@ nlohmann::json evaluation_json(const RobotModel& robot, const GraspEvaluation& e
   }
   return {{"l_norm", number_json(e.normalized_min_weight)},
           {"eps", number_json(e.epsilon)},
-          {"epsilon_status", epsilon_status_name(e.epsilon_status)},
+          {"epsilon_status", to_string(e.epsilon_status)},
           {"force_closure_residual", number_json(e.force_closure_residual)},
           {"violations", violations_json(e.violations)},
           {"first_violated", e.first_violated},

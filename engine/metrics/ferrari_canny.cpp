@@ -12,6 +12,16 @@
 #include "common/error.hpp"
 
 namespace frogger {
+
+const char* to_string(EpsilonStatus status) {
+  switch (status) {
+    case EpsilonStatus::kForceClosure: return "force_closure";
+    case EpsilonStatus::kNotForceClosure: return "not_force_closure";
+    case EpsilonStatus::kNotFullDimensional: return "not_full_dimensional";
+    case EpsilonStatus::kQhullFailure: return "qhull_failure";
+  }
+  return "unknown";
+}
 namespace {
 
 struct HullOutcome {

@@ -18,6 +18,10 @@ enum class EpsilonStatus {
   kQhullFailure,        ///< qhull reported an error even with joggled input: epsilon = -1
 };
 
+/// "force_closure", "not_force_closure", "not_full_dimensional" or "qhull_failure" (the API's
+/// and the JSON reports' epsilon_status).
+const char* to_string(EpsilonStatus status);
+
 struct EpsilonResult {
   double epsilon = -1.0;  ///< same units as W (mixed N / N m for unit forces)
   EpsilonStatus status = EpsilonStatus::kQhullFailure;

@@ -72,4 +72,17 @@ Configuration q_to_configuration(const RobotModel& model, const KinematicsData& 
   return configuration;
 }
 
+Eigen::VectorXd absolute_q(const RobotModel& model, const Eigen::VectorXd& q, const Eigen::Matrix3d& R_ref) {
+  Eigen::VectorXd out = q;
+  if (!model.has_floating_base() || q.size() < 6) return out;
+  const Eigen::Vector3d omega = q.segment<3>(3);
+  const double angle = omega.norm();
+  const Eigen::Matrix3d R_chart =
+      angle > 0.0 ? Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix()
+                  : Eigen::Matrix3d::Identity();
+  const Eigen::AngleAxisd R_WB(R_chart * R_ref);
+  out.segment<3>(3) = R_WB.angle() * R_WB.axis();
+  return out;
+}
+
 }  // namespace frogger

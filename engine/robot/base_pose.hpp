@@ -39,6 +39,11 @@ void rebase_reference(const RobotModel& model, KinematicsData& data, Eigen::Ref<
 Eigen::VectorXd configuration_to_q(const RobotModel& model, KinematicsData& data,
                                    const Configuration& configuration);
 
+/// q with its base rotation vector re-expressed from the chart R_ref to the world (the API's
+/// canonical form): ω_abs = log(exp([ω]×) R_ref). Joints and base position unchanged; a fixed
+/// base's q is returned as it is.
+Eigen::VectorXd absolute_q(const RobotModel& model, const Eigen::VectorXd& q, const Eigen::Matrix3d& R_ref);
+
 /// q → Configuration, using data.R_ref.
 Configuration q_to_configuration(const RobotModel& model, const KinematicsData& data,
                                  const Eigen::Ref<const Eigen::VectorXd>& q);
