@@ -1,11 +1,13 @@
 #include "sim_support.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <utility>
 
 #include "common/error.hpp"
+#include "object/builtin_objects.hpp"
 #include "object_spec.hpp"
 #include "robot_spec.hpp"
 #include "trial_json.hpp"
@@ -41,7 +43,14 @@ Eigen::Vector3d point_field(const nlohmann::json& value, const std::string& wher
 ObjectCollisionGeometry sim_object_geometry(const std::string& spec, const ObjectModel& object, double scale) {
   std::vector<std::vector<Eigen::Vector3d>> pieces;
   std::error_code error;
-  if (object.primitive() == nullptr && std::filesystem::is_regular_file(spec, error)) {
+  const std::vector<BuiltinObjectInfo>& builtins = builtin_objects();
+  const bool builtin = std::any_of(builtins.begin(), builtins.end(), [&](const BuiltinObjectInfo& b) { return b.name == spec; });
+  if (object.primitive() == nullptr && builtin) {
+    pieces = builtin_object_convex_pieces(spec);
+    for (ConvexPiece& piece : pieces) {
+      for (Eigen::Vector3d& v : piece) v *= scale;
+    }
+  } else if (object.primitive() == nullptr && std::filesystem::is_regular_file(spec, error)) {
     const std::filesystem::path directory = find_convex_pieces_directory(spec);
     if (!directory.empty()) pieces = load_convex_pieces(directory, scale);
   }

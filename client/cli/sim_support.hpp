@@ -16,9 +16,9 @@
 
 namespace frogger::cli {
 
-/// Collision geometry of an object given by `spec` (see object_spec.hpp): a mesh file with a
-/// collisions/ directory beside it uses those convex pieces (lengths × scale); everything
-/// else as object_collision_geometry() decides.
+/// Collision geometry of an object given by `spec` (see object_spec.hpp): a non-convex builtin
+/// mesh uses its exact convex pieces, a mesh file with a collisions/ directory beside it uses
+/// those (lengths × scale); everything else as object_collision_geometry() decides.
 ObjectCollisionGeometry sim_object_geometry(const std::string& spec, const ObjectModel& object, double scale);
 
 /// The scene of one grasp: the robot at q (chart R_ref), the object at X_WO, the table for

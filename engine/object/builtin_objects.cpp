@@ -31,6 +31,12 @@ std::string_view strip_analytic(std::string_view name) {
   return name;
 }
 
+[[noreturn]] void throw_unknown_object(std::string_view name) {
+  std::string valid;
+  for (const std::string& n : builtin_object_names()) valid += (valid.empty() ? "" : ", ") + n;
+  throw InputError("unknown builtin object '" + std::string(name) + "' (valid: " + valid + ")");
+}
+
 }  // namespace
 
 const std::vector<BuiltinObjectInfo>& builtin_objects() {
@@ -74,6 +80,15 @@ TriangleMesh builtin_object_mesh(std::string_view name) {
   throw InputError("unknown builtin mesh object '" + std::string(name) + "' (valid: " + valid + ")");
 }
 
+std::vector<ConvexPiece> builtin_object_convex_pieces(std::string_view name) {
+  if (name == "cup") return make_cup_convex_pieces(0.04, 0.10, 0.004, 0.006, kMeshEdge);
+  if (name == "l_bracket") return make_l_bracket_convex_pieces(0.08, 0.06, 0.012, 0.032, kMeshEdge);
+  for (const BuiltinObjectInfo& info : builtin_objects()) {
+    if (info.name == name) return {};
+  }
+  throw_unknown_object(name);
+}
+
 std::shared_ptr<const ObjectModel> load_builtin_object(std::string_view name, double density) {
   for (const BuiltinObjectInfo& info : builtin_objects()) {
     if (info.name != name) continue;
@@ -83,9 +98,7 @@ std::shared_ptr<const ObjectModel> load_builtin_object(std::string_view name, do
     return ObjectModel::from_mesh(builtin_object_mesh(name), "builtin object '" + info.name + "'",
                                   options);
   }
-  std::string valid;
-  for (const std::string& n : builtin_object_names()) valid += (valid.empty() ? "" : ", ") + n;
-  throw InputError("unknown builtin object '" + std::string(name) + "' (valid: " + valid + ")");
+  throw_unknown_object(name);
 }
 
 }  // namespace frogger

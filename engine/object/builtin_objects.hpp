@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "object/object_model.hpp"
+#include "object/primitive_mesh.hpp"
 #include "object/triangle_mesh.hpp"
 
 namespace frogger {
@@ -33,5 +34,10 @@ std::shared_ptr<const ObjectModel> load_builtin_object(std::string_view name,
 
 /// The generated mesh of a non-analytic builtin object (what assets/objects/<name>.obj holds).
 TriangleMesh builtin_object_mesh(std::string_view name);
+
+/// The exact convex decomposition of a non-convex builtin mesh (cup, l_bracket), for physics
+/// engines that collide meshes as their hulls; empty for convex builtins and analytic ones.
+/// InputError for an unknown name.
+std::vector<ConvexPiece> builtin_object_convex_pieces(std::string_view name);
 
 }  // namespace frogger

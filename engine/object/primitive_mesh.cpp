@@ -27,6 +27,27 @@ int pieces_for(double length, double max_edge_length) {
   return std::max(1, static_cast<int>(std::ceil(length / max_edge_length - 1e-9)));
 }
 
+// Facets around the axis of a lathe mesh whose largest radius is `radius`.
+int lathe_segments(double radius, double max_edge_length) {
+  return std::max(kMinimumRoundSegments, pieces_for(2.0 * std::numbers::pi * radius, max_edge_length));
+}
+
+// Point at `radius` on the lathe's j-th meridian of `segments`, height z.
+Vector3d lathe_point(double radius, int j, int segments, double z) {
+  const double angle = 2.0 * std::numbers::pi * j / segments;
+  return {radius * std::cos(angle), radius * std::sin(angle), z};
+}
+
+// The eight corners of the box [lower, upper].
+std::vector<Vector3d> box_corners(const Vector3d& lower, const Vector3d& upper) {
+  std::vector<Vector3d> corners;
+  for (int i = 0; i < 8; ++i) {
+    corners.emplace_back((i & 1) ? upper.x() : lower.x(), (i & 2) ? upper.y() : lower.y(),
+                         (i & 4) ? upper.z() : lower.z());
+  }
+  return corners;
+}
+
 // Outward orientation by the sign of the enclosed volume (the builders only guarantee that all
 // faces agree with each other).
 void orient_outward(TriangleMesh& mesh) {
@@ -74,8 +95,7 @@ TriangleMesh make_lathe_mesh(const std::vector<Vector2d>& profile, double max_ed
     for (int k = 1; k <= pieces; ++k) points.push_back(a + (b - a) * (static_cast<double>(k) / pieces));
     largest_radius = std::max(largest_radius, b.x());
   }
-  const int segments = std::max(kMinimumRoundSegments,
-                                pieces_for(2.0 * std::numbers::pi * largest_radius, max_edge_length));
+  const int segments = lathe_segments(largest_radius, max_edge_length);
   TriangleMesh mesh;
   // Ring of vertex indices for each profile point (a single index for points on the axis).
   std::vector<std::vector<int>> rings(points.size());
@@ -88,9 +108,8 @@ TriangleMesh make_lathe_mesh(const std::vector<Vector2d>& profile, double max_ed
       continue;
     }
     for (int j = 0; j < segments; ++j) {
-      const double angle = 2.0 * std::numbers::pi * j / segments;
       rings[i].push_back(static_cast<int>(mesh.vertices.size()));
-      mesh.vertices.emplace_back(radius * std::cos(angle), radius * std::sin(angle), z);
+      mesh.vertices.push_back(lathe_point(radius, j, segments, z));
     }
   }
   for (std::size_t i = 0; i + 1 < points.size(); ++i) {
@@ -222,6 +241,44 @@ TriangleMesh make_l_bracket_mesh(double leg_x, double leg_z, double thickness, d
   const Vector3d size = cell * Vector3d(nx, ny, nz);
   return make_voxel_mesh(-0.5 * size, Vector3d::Constant(cell), {nx, ny, nz},
                          [nt](int i, int, int k) { return k < nt || i < nt; });
+}
+
+std::vector<ConvexPiece> make_cup_convex_pieces(double outer_radius, double height, double wall_thickness,
+                                                double bottom_thickness, double max_edge_length) {
+  // Validates the arguments the same way.
+  (void)make_cup_mesh(outer_radius, height, wall_thickness, bottom_thickness, max_edge_length);
+  const double inner_radius = outer_radius - wall_thickness;
+  // The lathe's facet count comes from its largest radius, the outer one.
+  const int segments = lathe_segments(outer_radius, max_edge_length);
+  std::vector<ConvexPiece> pieces;
+  ConvexPiece bottom;
+  for (int j = 0; j < segments; ++j) {
+    bottom.push_back(lathe_point(outer_radius, j, segments, 0.0));
+    bottom.push_back(lathe_point(outer_radius, j, segments, bottom_thickness));
+  }
+  pieces.push_back(std::move(bottom));
+  for (int j = 0; j < segments; ++j) {
+    ConvexPiece wall;
+    for (const int meridian : {j, j + 1}) {
+      for (const double radius : {inner_radius, outer_radius}) {
+        for (const double z : {bottom_thickness, height}) wall.push_back(lathe_point(radius, meridian, segments, z));
+      }
+    }
+    pieces.push_back(std::move(wall));
+  }
+  return pieces;
+}
+
+std::vector<ConvexPiece> make_l_bracket_convex_pieces(double leg_x, double leg_z, double thickness, double width,
+                                                      double cell) {
+  (void)make_l_bracket_mesh(leg_x, leg_z, thickness, width, cell);
+  // The mesh's rounded dimensions, as make_l_bracket_mesh computes them.
+  const Vector3d size = cell * Vector3d(pieces_for(leg_x, cell), pieces_for(width, cell), pieces_for(leg_z, cell));
+  const double t = cell * pieces_for(thickness, cell);
+  const Vector3d lower = -0.5 * size;
+  const Vector3d upper = 0.5 * size;
+  return {box_corners(lower, Vector3d(upper.x(), upper.y(), lower.z() + t)),
+          box_corners(Vector3d(lower.x(), lower.y(), lower.z() + t), Vector3d(lower.x() + t, upper.y(), upper.z()))};
 }
 
 }  // namespace frogger

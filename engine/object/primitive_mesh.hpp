@@ -41,4 +41,19 @@ TriangleMesh make_cup_mesh(double outer_radius, double height, double wall_thick
 TriangleMesh make_l_bracket_mesh(double leg_x, double leg_z, double thickness, double width,
                                  double cell);
 
+/// A convex piece of a solid: the vertices whose convex hull it is.
+using ConvexPiece = std::vector<Eigen::Vector3d>;
+
+/// The exact convex decomposition of make_cup_mesh() with the same arguments: the bottom disk
+/// (a prism over the mesh's polygon) and one quadrilateral prism per wall facet. The pieces
+/// meet face to face and their union is the mesh's solid (a physics engine needs these: it
+/// collides meshes as their hulls, and the cup's hull would fill the cavity).
+std::vector<ConvexPiece> make_cup_convex_pieces(double outer_radius, double height, double wall_thickness,
+                                                double bottom_thickness, double max_edge_length);
+
+/// The exact convex decomposition of make_l_bracket_mesh() with the same arguments: the
+/// horizontal leg and the part of the vertical leg above it, two boxes.
+std::vector<ConvexPiece> make_l_bracket_convex_pieces(double leg_x, double leg_z, double thickness, double width,
+                                                      double cell);
+
 }  // namespace frogger

@@ -13,3 +13,5 @@ frogger_add_test(object_ycb_sign_test SOURCES ycb_sign_test.cpp
 # Under LeakSanitizer: assimp leaks on its own error paths when fed corrupt files.
 set_tests_properties(object_mesh_fuzz_test object_model_test PROPERTIES
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_assimp.supp")
+frogger_add_test(object_builtin_convex_pieces_test SOURCES builtin_convex_pieces_test.cpp
+  LIBS frogger_object frogger_robot LABELS unit)
