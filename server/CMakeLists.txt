@@ -18,6 +18,7 @@ add_library(frogger_server_core STATIC
   engine_result_conversion.cpp
   grasp_server.cpp
   grasp_service.cpp
+  grasp_simulator.cpp
   metrics_endpoint.cpp
   model_registry.cpp
   proto_conversions.cpp
@@ -34,6 +35,13 @@ target_link_libraries(frogger_server_core
          Threads::Threads
   PRIVATE frogger_warnings gRPC::grpc++_reflection OpenSSL::Crypto CLI11::CLI11 ${FROGGER_HTTPLIB_LIBRARY}
           nlohmann_json::nlohmann_json)
+
+# Evaluate's physics check (EvaluateRequest.simulation) when engine/sim is built; without it
+# the server answers such requests UNIMPLEMENTED.
+if(TARGET frogger_sim)
+  target_link_libraries(frogger_server_core PRIVATE frogger_sim)
+  set_source_files_properties(grasp_simulator.cpp PROPERTIES COMPILE_DEFINITIONS FROGGER_WITH_SIM=1)
+endif()
 
 add_executable(frogger-server main.cpp)
 target_link_libraries(frogger-server PRIVATE frogger_server_core frogger_warnings)

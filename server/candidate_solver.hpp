@@ -19,6 +19,7 @@
 #include "refine_settings.hpp"
 #include "robot/base_pose.hpp"
 #include "robot/robot_model.hpp"
+#include "simulation_request.hpp"
 #include "stop_signal.hpp"
 
 namespace frogger {
@@ -39,6 +40,8 @@ struct CandidateJob {
   Configuration configuration;
   std::uint32_t index = 0;  ///< candidate (or trial) index within the request
   std::uint64_t seed = 0;   ///< candidate_seed(settings->seed, index)
+  /// Evaluate: also run the physics check (null: no simulation). Shared by the request's jobs.
+  std::shared_ptr<const SimulationRequest> simulation;
 };
 
 /// What one job produced: a result, or the status that ends the request (INVALID_ARGUMENT for

@@ -79,17 +79,31 @@ SolveOutcome EngineCandidateSolver::refine(const CandidateJob& job, const StopSi
 
 SolveOutcome EngineCandidateSolver::evaluate(const CandidateJob& job, const StopSignal& stop) {
   if (stop.stop_requested()) return stopped_outcome();
-  const std::shared_ptr<ScenePool> pool = pool_for(job);
-  ScenePool::Lease workspace = pool->borrow();
   const RobotModel& robot = *job.robot;
-  const Eigen::VectorXd q = configuration_to_q(robot, workspace->kinematics, job.configuration);
-  const Eigen::Matrix3d R_ref = workspace->kinematics.R_ref;
-  const GraspEvaluation evaluation = workspace->refine.validator().evaluate(q, R_ref);
   SolveOutcome outcome;
-  const Eigen::VectorXd q_out = absolute_q(robot, q, R_ref);
-  outcome.result.mutable_q()->Assign(q_out.data(), q_out.data() + q_out.size());
-  fill_pose(base_pose(robot, workspace->kinematics, q), outcome.result.mutable_base_pose());
-  fill_evaluation(robot, evaluation, &outcome.result);
+  Eigen::VectorXd q;
+  Eigen::Matrix3d R_ref;
+  {
+    // The workspace goes back to the pool before the (much longer) physics check.
+    const std::shared_ptr<ScenePool> pool = pool_for(job);
+    ScenePool::Lease workspace = pool->borrow();
+    q = configuration_to_q(robot, workspace->kinematics, job.configuration);
+    R_ref = workspace->kinematics.R_ref;
+    const GraspEvaluation evaluation = workspace->refine.validator().evaluate(q, R_ref);
+    const Eigen::VectorXd q_absolute = absolute_q(robot, q, R_ref);
+    outcome.result.mutable_q()->Assign(q_absolute.data(), q_absolute.data() + q_absolute.size());
+    fill_pose(base_pose(robot, workspace->kinematics, q), outcome.result.mutable_base_pose());
+    fill_evaluation(robot, evaluation, &outcome.result);
+  }
+  if (job.simulation != nullptr) {
+    // In the chart of the configuration as received (configuration_from_absolute_q, then
+    // configuration_to_q): the numbers `frogger simulate` also derives from a saved grasp, so
+    // in-process and remote simulations agree to the last bit.
+    const auto should_stop = [&stop] { return stop.stop_requested(); };
+    if (!simulator_.simulate(job, q, R_ref, should_stop, outcome.result.mutable_simulation())) {
+      return stopped_outcome();
+    }
+  }
   return outcome;
 }
 

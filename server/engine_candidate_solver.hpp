@@ -4,6 +4,9 @@
 // warm workspace from it, runs the engine and returns the workspace. The request's stop signal
 // reaches the engine as RefineControls::cancel (cancellation) and as a time limit (deadline).
 //
+// Evaluate with a simulation request also runs the physics check (GraspSimulator) at the
+// evaluated configuration.
+//
 // Deterministic: a result depends on the job's (configuration, seed) and the scene only — the
 // same as frogger::refine() in-process with RefineControls::seed = job.seed — as long as no
 // wall-clock limit binds.
@@ -12,6 +15,7 @@
 #include <memory>
 
 #include "candidate_solver.hpp"
+#include "grasp_simulator.hpp"
 #include "refine/refine_options.hpp"
 #include "scene_cache.hpp"
 
@@ -35,6 +39,7 @@ class EngineCandidateSolver final : public CandidateSolver {
   std::shared_ptr<ScenePool> pool_for(const CandidateJob& job);
 
   SceneCache scenes_;
+  GraspSimulator simulator_;
 };
 
 }  // namespace frogger::server

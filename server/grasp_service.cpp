@@ -12,6 +12,8 @@
 
 #include "common/error.hpp"
 #include "frogger/v1/status_code_name.h"
+#include "grasp_simulator.hpp"
+#include "object/builtin_objects.hpp"
 #include "outcome_queue.hpp"
 #include "proto_conversions.hpp"
 
@@ -69,6 +71,7 @@ struct GraspService::PreparedRequest {
   CachedObject object;
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
   std::shared_ptr<const RefineSettings> settings;
+  std::shared_ptr<const SimulationRequest> simulation;  ///< Evaluate's physics check, or null
 };
 
 GraspService::GraspService(ServiceContext context)
@@ -204,6 +207,7 @@ grpc::Status GraspService::run_batch(
                          std::string(candidates_field) + "[" + std::to_string(i) + "]");
     job->index = static_cast<std::uint32_t>(i);
     job->seed = candidate_seed(prepared.settings->seed, i);
+    job->simulation = prepared.simulation;
     jobs.push_back(make_job(kind, std::move(job), stop, outcomes));
   }
   if (!ctx_.pool->try_submit(jobs)) return resource_exhausted(count, *ctx_.pool);
@@ -329,10 +333,22 @@ grpc::Status GraspService::Evaluate(grpc::ServerContext* context,
                                     v1::EvaluateResponse* response) {
   return handle("Evaluate", context, [&](RequestLog& log) {
     log.candidates = static_cast<std::size_t>(request->grasps_size());
-    const PreparedRequest prepared =
+    PreparedRequest prepared =
         prepare(request->robot_id(), request->object_id(),
                 request->has_object_pose() ? &request->object_pose() : nullptr,
                 request->options(), context, log);
+    if (request->has_simulation()) {
+      if (!GraspSimulator::available()) {
+        return grpc::Status(grpc::StatusCode::UNIMPLEMENTED,
+                            "simulation: this server was built without MuJoCo (no physics check)");
+      }
+      GraspSimulator::check_options(request->simulation(), "simulation");
+      auto simulation = std::make_shared<SimulationRequest>();
+      simulation->options = request->simulation();
+      simulation->object_id = prepared.object.id;
+      if (prepared.object.builtin) simulation->object_pieces = builtin_object_convex_pieces(prepared.object.name);
+      prepared.simulation = std::move(simulation);
+    }
     return run_batch(JobKind::kEvaluate, context, prepared, request->grasps(), "grasps",
                      response->mutable_results());
   });

@@ -188,17 +188,7 @@ Configuration to_configuration(const RobotModel& robot, const v1::Candidate& can
                                               robot.coordinate_names()[static_cast<size_t>(i)] +
                                               "): must be finite, got " + describe(values[i]));
       }
-      const Eigen::Map<const Eigen::VectorXd> q(values.data(), nq);
-      if (robot.has_floating_base()) {
-        configuration.base.p_WB = q.head<3>();
-        const Eigen::Vector3d omega = q.segment<3>(3);
-        const double angle = omega.norm();
-        configuration.base.q_WB =
-            angle > 0.0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, omega / angle))
-                        : Eigen::Quaterniond::Identity();
-      }
-      configuration.joint_positions = q.tail(nq - nb);
-      return configuration;
+      return configuration_from_absolute_q(robot, Eigen::Map<const Eigen::VectorXd>(values.data(), nq));
     }
     case v1::Candidate::kNamed: {
       const v1::NamedConfiguration& named = candidate.named();

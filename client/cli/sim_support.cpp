@@ -8,6 +8,7 @@
 
 #include "common/error.hpp"
 #include "object/builtin_objects.hpp"
+#include "robot/base_pose.hpp"
 #include "object_spec.hpp"
 #include "robot_spec.hpp"
 #include "trial_json.hpp"
@@ -66,8 +67,12 @@ SimSceneSpec grasp_scene_spec(RobotModelPtr robot, std::shared_ptr<const ObjectM
   spec.object = std::move(object);
   spec.object_geometry = std::move(geometry);
   spec.X_WO = X_WO;
-  spec.q = q;
-  spec.R_ref = R_ref;
+  // Through the API's canonical q and back, as the server's Evaluate receives it: the same
+  // numbers there and here, so a grasp gives the same outcome in-process and remotely.
+  KinematicsData kinematics(*spec.robot);
+  spec.q = configuration_to_q(*spec.robot, kinematics,
+                              configuration_from_absolute_q(*spec.robot, absolute_q(*spec.robot, q, R_ref)));
+  spec.R_ref = kinematics.R_ref;
   spec.options = options;
   return spec;
 }
@@ -134,6 +139,7 @@ SavedResults load_saved_results(const std::string& path, const std::string& robo
   SavedResults saved;
   try {
     const std::string robot = robot_override.empty() ? field(document, "robot", path).get<std::string>() : robot_override;
+    saved.robot_spec = robot;
     saved.robot = load_robot_spec(robot, path + ": robot");
     saved.object_spec = field(document, "object_spec", path).get<std::string>();
     const nlohmann::json& options = field(document, "options", path);

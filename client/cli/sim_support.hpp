@@ -21,8 +21,8 @@ namespace frogger::cli {
 /// those (lengths × scale); everything else as object_collision_geometry() decides.
 ObjectCollisionGeometry sim_object_geometry(const std::string& spec, const ObjectModel& object, double scale);
 
-/// The scene of one grasp: the robot at q (chart R_ref), the object at X_WO, the table for
-/// a fixed-base robot.
+/// The scene of one grasp: the robot at q (chart R_ref; the scene holds it in the API's
+/// canonical form, as the server does), the object at X_WO, the table for a fixed-base robot.
 SimSceneSpec grasp_scene_spec(RobotModelPtr robot, std::shared_ptr<const ObjectModel> object,
                               ObjectCollisionGeometry geometry, const Eigen::Isometry3d& X_WO,
                               const Eigen::VectorXd& q, const Eigen::Matrix3d& R_ref, const SimOptions& options);
@@ -39,6 +39,7 @@ nlohmann::json sim_options_json(const SimOptions& options);
 /// What `frogger refine --json` wrote: the robot (builtin name or hand spec path as recorded,
 /// or `robot_override` when given), the object rebuilt from its spec and scale, X_WO, trials.
 struct SavedResults {
+  std::string robot_spec;  ///< as recorded (or the override)
   RobotModelPtr robot;
   std::string object_spec;
   double scale = 1.0;

@@ -85,4 +85,19 @@ Eigen::VectorXd absolute_q(const RobotModel& model, const Eigen::VectorXd& q, co
   return out;
 }
 
+Configuration configuration_from_absolute_q(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  require_q_size(model, q.size(), "configuration_from_absolute_q");
+  const int nb = model.num_base_coordinates();
+  Configuration configuration;
+  if (model.has_floating_base()) {
+    configuration.base.p_WB = q.head<3>();
+    const Eigen::Vector3d omega = q.segment<3>(3);
+    const double angle = omega.norm();
+    configuration.base.q_WB =
+        angle > 0.0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, omega / angle)) : Eigen::Quaterniond::Identity();
+  }
+  configuration.joint_positions = q.tail(model.nq() - nb);
+  return configuration;
+}
+
 }  // namespace frogger

@@ -44,6 +44,12 @@ Eigen::VectorXd configuration_to_q(const RobotModel& model, KinematicsData& data
 /// base's q is returned as it is.
 Eigen::VectorXd absolute_q(const RobotModel& model, const Eigen::VectorXd& q, const Eigen::Matrix3d& R_ref);
 
+/// The inverse of absolute_q(): the Configuration a canonical q describes (a floating base's
+/// rotation vector ω gives q_WB = exp(ω)). q must have size nq (not checked beyond that).
+/// Every consumer of the API's q goes through this one conversion, so that they all see the
+/// same base pose to the last bit (the server, and the CLI simulating what the server would).
+Configuration configuration_from_absolute_q(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q);
+
 /// q → Configuration, using data.R_ref.
 Configuration q_to_configuration(const RobotModel& model, const KinematicsData& data,
                                  const Eigen::Ref<const Eigen::VectorXd>& q);

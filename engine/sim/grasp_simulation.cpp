@@ -32,8 +32,9 @@ double rotation_angle(const Eigen::Matrix3d& R) {
 // the shared model is never modified.
 class Episode {
  public:
-  explicit Episode(const SimScene& scene)
-      : scene_(scene), model_(scene.model()), data_(scene.make_data()), q_star_(scene.spec().q) {
+  Episode(const SimScene& scene, const SimulationStop& should_stop)
+      : scene_(scene), model_(scene.model()), data_(scene.make_data()), q_star_(scene.spec().q),
+        should_stop_(should_stop) {
     const SimSceneSpec& spec = scene.spec();
     q_squeeze_ = squeeze_configuration(*spec.robot, spec.q, spec.R_ref, *spec.object, spec.X_WO,
                                        spec.options.squeeze_depth_m);
@@ -92,6 +93,8 @@ class Episode {
     const double dt = model_.opt.timestep;
     const int steps = static_cast<int>(std::ceil(duration / dt - 1e-9));
     for (int k = 0; k < steps; ++k) {
+      // A caller's deadline or cancellation, polled every 64 steps (~0.1 s of simulated time).
+      if (should_stop_ && k % 64 == 0 && should_stop_()) throw SimulationCancelled();
       before(k * dt);
       if (!step()) {
         unstable_ = true;
@@ -137,16 +140,17 @@ class Episode {
   const mjModel& model_;
   MjDataPtr data_;
   Eigen::VectorXd q_star_, q_squeeze_;
+  const SimulationStop& should_stop_;
   Eigen::Isometry3d target0_;
   Eigen::Vector3d pivot_;
   double object_mass_ = 0.0;
   bool unstable_ = false;
 };
 
-ShakyPickupResult shaky_pickup(const SimScene& scene, int& fingertips_in_contact, double& squeeze_drift,
-                               double& simulated_time) {
+ShakyPickupResult shaky_pickup(const SimScene& scene, const SimulationStop& should_stop, int& fingertips_in_contact,
+                               double& squeeze_drift, double& simulated_time) {
   const SimOptions& o = scene.spec().options;
-  Episode episode(scene);
+  Episode episode(scene, should_stop);
   const Eigen::Vector3d p_start = episode.object_position();
   episode.squeeze_and_settle();
   ShakyPickupResult result;
@@ -228,9 +232,10 @@ ShakyPickupResult shaky_pickup(const SimScene& scene, int& fingertips_in_contact
   return result;
 }
 
-GravityEpisodeResult gravity_episode(const SimScene& scene, const Eigen::Vector3d& direction, double& simulated_time) {
+GravityEpisodeResult gravity_episode(const SimScene& scene, const SimulationStop& should_stop,
+                                     const Eigen::Vector3d& direction, double& simulated_time) {
   const SimOptions& o = scene.spec().options;
-  Episode episode(scene);
+  Episode episode(scene, should_stop);
   episode.squeeze_and_settle();
   GravityEpisodeResult result;
   result.direction = direction;
@@ -256,25 +261,26 @@ GravityEpisodeResult gravity_episode(const SimScene& scene, const Eigen::Vector3
 }  // namespace
 
 void squeeze_and_settle(const SimScene& scene, mjData& data) {
-  Episode episode(scene);
+  const SimulationStop never;
+  Episode episode(scene, never);
   episode.squeeze_and_settle();
   mj_copyData(&data, &scene.model(), &episode.data());
 }
 
-GraspSimulationResult simulate_grasp(const SimScene& scene) {
+GraspSimulationResult simulate_grasp(const SimScene& scene, const SimulationStop& should_stop) {
   const auto start = std::chrono::steady_clock::now();
   const SimOptions& o = scene.spec().options;
   GraspSimulationResult result;
   result.warnings = scene.spec().object_geometry.warnings;
   double time = 0.0;
-  result.shaky_pickup = shaky_pickup(scene, result.fingertips_in_contact, result.squeeze_drift_m, time);
+  result.shaky_pickup = shaky_pickup(scene, should_stop, result.fingertips_in_contact, result.squeeze_drift_m, time);
   result.simulated_time_s = time;
   if (o.run_gravity_test) {
     for (int axis = 0; axis < 3; ++axis) {
       for (double sign : {1.0, -1.0}) {
         Eigen::Vector3d direction = Eigen::Vector3d::Zero();
         direction[axis] = sign;
-        result.gravity_episodes.push_back(gravity_episode(scene, direction, result.simulated_time_s));
+        result.gravity_episodes.push_back(gravity_episode(scene, should_stop, direction, result.simulated_time_s));
         result.gravity_successes += result.gravity_episodes.back().success ? 1 : 0;
       }
     }

@@ -8,6 +8,8 @@
 //     SimOptions::gravity_test_max_drift_m; the test succeeds when all six do.
 // Deterministic: the same scene and options (seed included) give the same result.
 
+#include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -47,8 +49,17 @@ struct GraspSimulationResult {
   double wall_time_s = 0.0;
 };
 
-/// Runs both tests on `scene` (its spec's q* and options).
-GraspSimulationResult simulate_grasp(const SimScene& scene);
+/// Polled during a simulation (every ~0.1 s of simulated time); true stops it.
+using SimulationStop = std::function<bool()>;
+
+/// Thrown by simulate_grasp() when its SimulationStop asked to stop.
+struct SimulationCancelled : std::runtime_error {
+  SimulationCancelled() : std::runtime_error("simulation stopped early (cancelled or past its deadline)") {}
+};
+
+/// Runs both tests on `scene` (its spec's q* and options). `should_stop` (optional) lets a
+/// caller with a deadline end it early: SimulationCancelled.
+GraspSimulationResult simulate_grasp(const SimScene& scene, const SimulationStop& should_stop = {});
 
 /// The squeeze phase alone, leaving `data` settled with gravity off (for pictures).
 void squeeze_and_settle(const SimScene& scene, mjData& data);

@@ -20,6 +20,7 @@ from .streaming import RefineStream
 ModelRef = Union[str, Robot, GraspObject]
 OptionsLike = Union[None, "pb.RefineOptions", Mapping]
 PoseLike = Union[None, "pb.Pose", Tuple[Sequence[float], Sequence[float]]]
+SimulationLike = Union[None, bool, "pb.SimulationOptions", Mapping]
 
 # Codes after which a batch chunk is sent again: the call did not run (UNAVAILABLE), the queue
 # was full (RESOURCE_EXHAUSTED), or the replica had not cached a model (NOT_FOUND, after
@@ -40,6 +41,16 @@ def _refine_options(options: OptionsLike) -> "pb.RefineOptions":
     # Field names as in the proto, e.g. {"friction_coefficient": 0.5, "method": "METHOD_WU",
     # "tolerances": {"surface": 1e-3}}; protobuf rejects unknown names with a ValueError.
     return pb.RefineOptions(**dict(options))
+
+
+def _simulation_options(simulation: SimulationLike) -> Optional["pb.SimulationOptions"]:
+    if simulation is None or simulation is False:
+        return None
+    if simulation is True:
+        return pb.SimulationOptions()
+    if isinstance(simulation, pb.SimulationOptions):
+        return simulation
+    return pb.SimulationOptions(**dict(simulation))
 
 
 def _pose(pose: PoseLike) -> Optional["pb.Pose"]:
@@ -289,11 +300,21 @@ class Client:
             results[index] = result
 
     def evaluate(self, robot: ModelRef, obj: ModelRef, grasps, *, object_pose: PoseLike = None,
-                 options: OptionsLike = None, timeout: Optional[float] = None) -> RefineResults:
-        """Metrics and constraint violations of grasps (N, nq) as given, no refinement."""
+                 options: OptionsLike = None, simulation: SimulationLike = None,
+                 timeout: Optional[float] = None) -> RefineResults:
+        """Metrics and constraint violations of grasps (N, nq) as given, no refinement.
+
+        simulation: also run the MuJoCo physics check on each grasp (shaky pickup and
+        six-gravity test; about a second per grasp on the server): True for the defaults, a
+        SimulationOptions message or a dict of its fields, e.g. {"seed": 3, "squeeze_depth":
+        0.004}. Outcomes in RefineResults.shaky_pickup_success / gravity_success, details in
+        messages[i].simulation."""
         rows = _candidate_matrix(grasps)
         request = pb.EvaluateRequest(robot_id=_model_id(robot), object_id=_model_id(obj),
                                      options=_refine_options(options), grasps=_candidates(rows))
+        simulation_options = _simulation_options(simulation)
+        if simulation_options is not None:
+            request.simulation.CopyFrom(simulation_options)
         pose = _pose(object_pose)
         if pose is not None:
             request.object_pose.CopyFrom(pose)

@@ -28,6 +28,9 @@ class RefineResults:
         n_O: (N, F, 3) inward unit surface normals at the contacts.
         nlopt_status: (N,) NLopt result codes; iterations, function_evaluations: (N,) counts.
         solve_time: (N,) server-side wall-clock time of each solve (s).
+        shaky_pickup_success, gravity_success: (N,) bool, the physics check's outcomes
+            (evaluate(..., simulation=...)); False where no simulation ran (see simulated).
+        simulated: (N,) bool, the result carries a physics check (messages[i].simulation).
         wall_time: client-side wall-clock time of the whole call (s).
         rpcs: RPCs the call needed, retries included.
         messages: the GraspResult messages themselves.
@@ -46,6 +49,9 @@ class RefineResults:
     iterations: np.ndarray
     function_evaluations: np.ndarray
     solve_time: np.ndarray
+    shaky_pickup_success: np.ndarray
+    gravity_success: np.ndarray
+    simulated: np.ndarray
     wall_time: float = 0.0
     rpcs: int = 0
     messages: List["pb.GraspResult"] = field(default_factory=list, repr=False)
@@ -94,6 +100,9 @@ def results_from_messages(messages: Sequence["pb.GraspResult"], wall_time: float
         iterations=vector(lambda m: m.iterations, np.int64),
         function_evaluations=vector(lambda m: m.function_evaluations, np.int64),
         solve_time=vector(lambda m: m.solve_time),
+        shaky_pickup_success=vector(lambda m: m.simulation.shaky_pickup_success, bool),
+        gravity_success=vector(lambda m: m.simulation.gravity_success, bool),
+        simulated=vector(lambda m: m.HasField("simulation"), bool),
         wall_time=wall_time,
         rpcs=rpcs,
         messages=list(messages),

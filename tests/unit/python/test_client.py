@@ -226,6 +226,36 @@ class RefineTest(unittest.TestCase):
                   & (r.violations["joint_limits"] <= 1e-2) & (r.violations["min_weight"] <= 1e-5))
         np.testing.assert_array_equal(r.feasible, within)
 
+    def test_evaluate_with_the_physics_check(self):
+        grasps = self.batch.q[:2]
+        plain = self.client.evaluate(self.robot, self.sphere, grasps, options=FAST)
+        self.assertFalse(plain.simulated.any())
+        self.assertFalse(plain.shaky_pickup_success.any())
+        try:
+            checked = self.client.evaluate(self.robot, self.sphere, grasps, options=FAST,
+                                           simulation={"seed": 2, "gravity_test": False})
+        except fc.FroggerError as error:
+            if error.code == grpc.StatusCode.UNIMPLEMENTED:
+                self.skipTest("server built without MuJoCo")
+            raise
+        self.assertEqual(checked.simulated.tolist(), [True, True])
+        np.testing.assert_array_equal(checked.normalized_min_weight, plain.normalized_min_weight)
+        for i, message in enumerate(checked.messages):
+            sim = message.simulation
+            self.assertEqual(checked.shaky_pickup_success[i], sim.shaky_pickup_success)
+            self.assertEqual(len(sim.gravity_episodes), 0)  # gravity_test off
+            self.assertFalse(checked.gravity_success[i])
+            self.assertIn(sim.object_geometry, ("primitive", "convex_hull", "convex_pieces"))
+            self.assertGreater(sim.simulated_time, 0.0)
+            # Success means the object stayed within the default thresholds.
+            if sim.shaky_pickup_success:
+                self.assertLessEqual(sim.max_translation, 0.02)
+        with self.assertRaises(fc.FroggerError) as bad:
+            self.client.evaluate(self.robot, self.sphere, grasps[:1],
+                                 simulation={"max_rotation": -1.0})
+        self.assertEqual(bad.exception.code, grpc.StatusCode.INVALID_ARGUMENT)
+        self.assertIn("simulation.max_rotation", bad.exception.details)
+
     def test_results_do_not_depend_on_chunking(self):
         chunked = self.client.refine(self.robot, self.sphere, self.candidates, options=FAST,
                                      chunk_size=5, max_concurrent_rpcs=2)

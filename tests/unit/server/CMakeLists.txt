@@ -65,6 +65,17 @@ if(TARGET frogger_client)
   target_link_libraries(test_engine_server PRIVATE ${FROGGER_HTTPLIB_LIBRARY})
   add_dependencies(test_engine_server frogger-server)
 
+  # Evaluate's physics check against engine/sim in-process (needs MuJoCo).
+  if(TARGET frogger_sim)
+    frogger_add_test(test_server_simulation
+      SOURCES test_server_simulation.cpp
+      LIBS frogger_client frogger_sim frogger_robot frogger_object
+      LABELS integration)
+    target_compile_definitions(test_server_simulation PRIVATE
+      FROGGER_SERVER_BINARY="$<TARGET_FILE:frogger-server>")
+    add_dependencies(test_server_simulation frogger-server)
+  endif()
+
   # find_package(frogger_client) from an install tree (not under sanitizers: the consumer is a
   # plain build): install the client component into a
   # temporary prefix, then configure and build the example consumer (client_consumer/) against it.
@@ -89,5 +100,8 @@ if(TARGET frogger_client AND TARGET frogger)
   target_compile_definitions(test_cli_remote PRIVATE
     FROGGER_SERVER_BINARY="$<TARGET_FILE:frogger-server>" FROGGER_CLI_BINARY="$<TARGET_FILE:frogger>")
   target_include_directories(test_cli_remote PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+  if(TARGET frogger_sim)
+    target_compile_definitions(test_cli_remote PRIVATE FROGGER_WITH_SIM=1)
+  endif()
   add_dependencies(test_cli_remote frogger-server frogger)
 endif()

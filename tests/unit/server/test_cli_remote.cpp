@@ -92,6 +92,37 @@ TEST_F(CliRemote, RefineBatchThenEvaluateRemotelyAgreesWithInProcess) {
   fs::remove(local);
 }
 
+#ifdef FROGGER_WITH_SIM
+// simulate --server runs the physics check in the server's Evaluate; on a grasp file saved
+// in-process (base rotation in its own chart) it must give exactly the in-process outcome, and
+// the non-convex l_bracket collides as its convex pieces in both.
+TEST_F(CliRemote, SimulateOnTheServerEqualsInProcess) {
+  ASSERT_FALSE(server_->target().empty());
+  const fs::path refined = temp_path("cli_remote_sim_refined.json");
+  const RunResult r = run("refine --robot allegro_rh --object l_bracket --n 2 --seed 1 --json " + refined.string());
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  const fs::path local = temp_path("cli_remote_sim_local.json");
+  const fs::path remote = temp_path("cli_remote_sim_remote.json");
+  const RunResult s_local = run("simulate " + refined.string() + " --all --no-gravity-test --seed 3 --json " + local.string());
+  ASSERT_EQ(s_local.exit_status, 0) << s_local.output;
+  const RunResult s_remote =
+      run("simulate " + refined.string() + " --all --no-gravity-test --seed 3 --json " + remote.string() + server());
+  ASSERT_EQ(s_remote.exit_status, 0) << s_remote.output;
+  EXPECT_THAT(s_remote.output, HasSubstr("on the server"));
+  nlohmann::json a = read_json(local), b = read_json(remote);
+  EXPECT_EQ(a["object_geometry"], "convex_pieces");
+  EXPECT_EQ(b["object_geometry"], "convex_pieces");
+  ASSERT_EQ(a["simulations"].size(), 2u);
+  ASSERT_EQ(b["simulations"].size(), 2u);
+  for (size_t i = 0; i < 2; ++i) {
+    a["simulations"][i].erase("wall_time_s");
+    b["simulations"][i].erase("wall_time_s");
+    EXPECT_EQ(a["simulations"][i], b["simulations"][i]) << "trial " << i;
+  }
+  EXPECT_EQ(a["summary"], b["summary"]);
+}
+#endif
+
 TEST_F(CliRemote, GenerateStreamsTheRequestedFeasibleGrasps) {
   const fs::path out = temp_path("cli_remote_generate.json");
   const RunResult r =

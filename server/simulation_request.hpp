@@ -1,0 +1,21 @@
+#pragma once
+// What Evaluate's physics check needs besides the grasp (EvaluateRequest.simulation): the
+// validated options, and which object it is, for the cache of its simulator geometry.
+
+#include <string>
+#include <vector>
+
+#include "frogger/v1/frogger.pb.h"
+#include "object/primitive_mesh.hpp"
+
+namespace frogger::server {
+
+struct SimulationRequest {
+  frogger::v1::SimulationOptions options;  ///< checked by GraspSimulator::check_options()
+  std::string object_id;                   ///< the registry id: key of the geometry cache
+  /// The exact convex pieces of a non-convex built-in object (cup, l_bracket); empty: the
+  /// object collides as its primitive or its convex hull.
+  std::vector<ConvexPiece> object_pieces;
+};
+
+}  // namespace frogger::server
