@@ -46,6 +46,8 @@ RefineOptions to_engine_options(const RefineSettings& s) {
   o.tolerances.min_weight = s.tolerances.min_weight;
   o.tolerances.force_closure = s.tolerances.force_closure;
   o.tolerances.coupling = s.tolerances.coupling;
+  o.tolerances.edge_margin = s.tolerances.edge_margin;
+  o.edge_margin = s.edge_margin;
   o.xtol_rel = s.xtol_rel;
   o.xtol_abs = s.xtol_abs;
   o.max_evaluations = s.max_evaluations;

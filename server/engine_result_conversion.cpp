@@ -30,6 +30,7 @@ void fill_evaluation(const RobotModel& robot, const GraspEvaluation& e, v1::Gras
   v->set_min_weight(e.violations.min_weight);
   v->set_coupling(e.violations.coupling);
   v->set_force_closure(e.violations.force_closure);
+  v->set_edge_margin(e.violations.edge_margin);
   result->set_normalized_min_weight(e.normalized_min_weight);
   result->set_force_closure_residual(e.force_closure_residual);
   result->set_epsilon(e.epsilon);

@@ -149,6 +149,7 @@ RefineSettings to_refine_settings(const v1::RefineOptions& options, const std::s
   if (t.has_force_closure()) {
     s.tolerances.force_closure = positive(t.force_closure(), tf + ".force_closure");
   }
+  if (t.has_edge_margin()) s.tolerances.edge_margin = positive(t.edge_margin(), tf + ".edge_margin");
   if (options.has_xtol_rel()) s.xtol_rel = positive(options.xtol_rel(), field + ".xtol_rel");
   if (options.has_xtol_abs()) s.xtol_abs = positive(options.xtol_abs(), field + ".xtol_abs");
   if (options.has_max_evaluations()) {
@@ -166,6 +167,11 @@ RefineSettings to_refine_settings(const v1::RefineOptions& options, const std::s
   if (options.has_max_solves_per_trial()) {
     s.max_solves_per_trial = static_cast<int>(std::min<std::uint32_t>(
         options.max_solves_per_trial(), 1'000'000));
+  }
+  if (options.has_edge_margin()) {
+    s.edge_margin = options.edge_margin();
+    require(std::isfinite(s.edge_margin) && s.edge_margin >= 0.0 && s.edge_margin <= 0.02,
+            field + ".edge_margin: must be finite and in [0, 0.02] m, got " + describe(s.edge_margin));
   }
   s.table = options.table();
   s.seed = options.seed();

@@ -24,6 +24,7 @@ struct FeasibilityTolerances {
   double min_weight = 1e-5;    ///< m·l*, dimensionless
   double coupling = 1e-6;      ///< |A q + b|, rad or m
   double force_closure = 1e-5; ///< |h_fc|
+  double edge_margin = 1e-3;   ///< r + s(p + r n), m
 };
 
 struct RefineSettings {
@@ -43,6 +44,7 @@ struct RefineSettings {
   bool table = false;                        ///< the world plane z = 0 is an obstacle
   std::uint64_t seed = 0;
   HessianMethod hessian_method = HessianMethod::kSmooth;
+  double edge_margin = 0.0;  ///< r (m), 0: off
 };
 
 /// The seed of candidate `index` of a request seeded with `request_seed`: the engine's

@@ -35,7 +35,7 @@ std::string scene_key(const RobotModel* robot, const ObjectModel* object,
   append_bytes(key, options.table);
   const RefineTolerances& t = options.tolerances;
   for (double value : {t.joint_limits, t.surface, t.collision, t.min_weight, t.force_closure,
-                       t.coupling}) {
+                       t.coupling, t.edge_margin}) {
     append_bytes(key, value);
   }
   append_bytes(key, options.xtol_rel);
@@ -46,6 +46,7 @@ std::string scene_key(const RobotModel* robot, const ObjectModel* object,
   append_bytes(key, options.max_solves_per_trial);
   append_bytes(key, options.hessian_method);
   append_bytes(key, options.seed);
+  append_bytes(key, options.edge_margin);
   return key;
 }
 

@@ -84,6 +84,7 @@ std::vector<CheckedGrasp> evaluate_remotely(const EvaluateCommandOptions& o, con
   fill_pose(setting.scene->X_WO(), request.mutable_object_pose());
   request.mutable_options()->set_method(method == "wu" ? v1::METHOD_WU : v1::METHOD_FROGGER);
   request.mutable_options()->set_table(setting.on_table);
+  if (file.edge_margin > 0.0) request.mutable_options()->set_edge_margin(file.edge_margin);
   for (const SavedGrasp& grasp : file.grasps) {
     const std::vector<double> q = canonical_q(robot, grasp.q, grasp.R_ref);
     request.add_grasps()->mutable_q()->mutable_values()->Assign(q.begin(), q.end());
@@ -113,6 +114,7 @@ int run_evaluate(const EvaluateCommandOptions& o) {
     const auto object = load_object_spec(object_spec, file.scale, "--object");
     RefineOptions options;
     options.method = method == "wu" ? RefineMethod::kWu : RefineMethod::kFrogger;
+    options.edge_margin = file.edge_margin;  // checked again as it was refined
     const GraspSetting setting = make_grasp_setting(robot, object, options);
     for (const SavedGrasp& grasp : file.grasps) {
       require(grasp.q.size() == robot->nq(), o.grasp_file + ": grasp " + std::to_string(grasp.index) + " has " +

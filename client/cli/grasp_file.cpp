@@ -53,6 +53,10 @@ GraspFile parse_grasp_file(const nlohmann::json& document, const std::string& so
       require(document["options"]["scale"].is_number(), "options.scale: not a number");
       file.scale = document["options"]["scale"].get<double>();
     }
+    if (document.contains("options") && document["options"].contains("edge_margin")) {
+      require(document["options"]["edge_margin"].is_number(), "options.edge_margin: not a number");
+      file.edge_margin = document["options"]["edge_margin"].get<double>();
+    }
     const bool local = document.contains("trials");
     const char* list = local ? "trials" : "results";
     require(document.contains(list) && document[list].is_array(), "neither 'trials' nor 'results' is an array");

@@ -27,6 +27,7 @@ struct GraspFile {
   std::string robot;        ///< robot name (builtin) as written
   std::string object_spec;  ///< the --object the grasps were made for
   double scale = 1.0;
+  double edge_margin = 0.0;  ///< options.edge_margin of `frogger refine` (m), 0 when absent
   std::string method = "frogger";
   std::vector<SavedGrasp> grasps;
 };

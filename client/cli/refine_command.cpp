@@ -43,6 +43,7 @@ struct RefineCommandOptions {
   int max_solves_per_trial = 0;
   double scale = 1.0;
   int max_evaluations = 0;  // 0: the default (RefineOptions::max_evaluations)
+  double edge_margin = 0.0;  // RefineOptions::edge_margin (m), 0: off
 #ifdef FROGGER_REMOTE_MODE
   RemoteConnection connection;  // server empty: in-process
   std::string candidates_path;  // remote refine: candidates from a file
@@ -160,6 +161,7 @@ int run_remote(const RefineCommandOptions& o) {
   remote.friction_coefficient = o.friction_coefficient;
   remote.time_limit_s = o.generate ? o.trial_time_limit_s : 0.0;
   remote.max_evaluations = o.max_evaluations;
+  remote.edge_margin = o.edge_margin;
   remote.json_path = o.json_path;
   remote.candidates_path = o.candidates_path;
   return run_remote_refine(remote);
@@ -168,7 +170,9 @@ int run_remote(const RefineCommandOptions& o) {
 
 int run_refine(const RefineCommandOptions& o) {
 #ifdef FROGGER_REMOTE_MODE
-  if (!o.connection.server.empty()) return run_remote(o);
+  if (!o.connection.server.empty()) {
+    return run_remote(o);
+  }
 #endif
   try {
 #ifdef FROGGER_REMOTE_MODE
@@ -184,6 +188,7 @@ int run_refine(const RefineCommandOptions& o) {
     options.trial_time_limit_s = o.trial_time_limit_s;
     options.max_solves_per_trial = o.max_solves_per_trial;
     if (o.max_evaluations > 0) options.max_evaluations = o.max_evaluations;
+    options.edge_margin = o.edge_margin;
     options.seed = o.seed;
     const GraspSetting setting = make_grasp_setting(robot, object, options);
 
@@ -219,6 +224,7 @@ int run_refine(const RefineCommandOptions& o) {
                              {"trial_time_limit_s", used.trial_time_limit_s},
                              {"max_solves_per_trial", used.max_solves_per_trial},
                              {"table", used.table},
+                             {"edge_margin", used.edge_margin},
                              {"scale", o.scale}};
       nlohmann::json records = nlohmann::json::array();
       for (std::size_t i = 0; i < trials.size(); ++i) {
@@ -292,6 +298,12 @@ void add_trial_command(CLI::App& app, int& exit_status, bool generate) {
       ->capture_default_str();
   command->add_option("--max-evaluations", options->max_evaluations, "NLopt maxeval per solve (0: 1000)")
       ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  command
+      ->add_option("--edge-margin", options->edge_margin,
+                   "Keep every contact this far (m) from convex edges and tips: a ball of this radius "
+                   "tangent at the contact must fit inside the object (0: off, at most 0.02)")
+      ->check(CLI::Range(0.0, 0.02))
       ->capture_default_str();
   command->add_option("--scale", options->scale, "Multiply every object length by this (e.g. 0.001 for mm meshes)")
       ->check(CLI::PositiveNumber)

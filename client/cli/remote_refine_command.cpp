@@ -76,6 +76,7 @@ void fill_options(const RemoteRefineOptions& o, bool on_table, v1::RefineOptions
   options->set_seed(o.seed);
   if (o.friction_coefficient > 0.0) options->set_friction_coefficient(o.friction_coefficient);
   if (o.max_evaluations > 0) options->set_max_evaluations(static_cast<std::uint32_t>(o.max_evaluations));
+  if (o.edge_margin > 0.0) options->set_edge_margin(o.edge_margin);
 }
 
 }  // namespace
@@ -169,6 +170,8 @@ int run_remote_refine(const RemoteRefineOptions& o) {
       document["object_spec"] = o.object;
       document["method"] = o.method;
       document["seed"] = o.seed;
+      // What `frogger evaluate` needs to check the grasps again as they were refined.
+      document["options"] = {{"scale", o.scale}, {"edge_margin", o.edge_margin}};
       document["coordinate_names"] = robot->coordinate_names();
       nlohmann::json records = nlohmann::json::array();
       for (const v1::GraspResult& result : results) records.push_back(grasp_result_json(result));

@@ -42,6 +42,7 @@ struct RemoteRefineOptions {
   double friction_coefficient = 0.0;  ///< 0: the server's default
   double time_limit_s = 0.0;          ///< generate: total limit (0: the server's default)
   int max_evaluations = 0;            ///< 0: the server's default
+  double edge_margin = 0.0;           ///< RefineOptions.edge_margin (m); 0: off
   std::string json_path;
   /// refine: candidates from this JSON file ({"candidates": [[q...], ...]}, canonical order and
   /// form) instead of sampled ones.

@@ -29,7 +29,8 @@ nlohmann::json vector_json(const Eigen::Ref<const Eigen::VectorXd>& v) {
 nlohmann::json violations_json(const ConstraintViolations& v) {
   return {{"joint_limits", number_json(v.joint_limits)}, {"surface", number_json(v.surface)},
           {"collision", number_json(v.collision)},       {"min_weight", number_json(v.min_weight)},
-          {"force_closure", number_json(v.force_closure)}, {"coupling", number_json(v.coupling)}};
+          {"force_closure", number_json(v.force_closure)}, {"coupling", number_json(v.coupling)},
+          {"edge_margin", number_json(v.edge_margin)}};
 }
 
 nlohmann::json quartiles_json(const Quartiles& q) {
@@ -46,6 +47,7 @@ nlohmann::json evaluation_json(const RobotModel& robot, const GraspEvaluation& e
     contact["p_O"] = point_json(e.contact_points_O.col(i));
     if (i < e.contact_normals_O.cols()) contact["n_O"] = point_json(e.contact_normals_O.col(i));
     if (i < e.surface_distances.size()) contact["s"] = number_json(e.surface_distances[i]);
+    if (i < e.edge_margins.size()) contact["edge_margin"] = number_json(e.edge_margins[i]);
     contacts.push_back(std::move(contact));
   }
   return {{"l_norm", number_json(e.normalized_min_weight)},

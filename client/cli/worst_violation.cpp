@@ -8,13 +8,14 @@
 namespace frogger::cli {
 
 WorstViolation worst_violation(const ConstraintViolations& v, const RefineTolerances& t) {
-  const std::array<std::pair<const char*, std::pair<double, double>>, 6> groups{{
+  const std::array<std::pair<const char*, std::pair<double, double>>, 7> groups{{
       {"joint_limits", {v.joint_limits, t.joint_limits}},
       {"surface", {v.surface, t.surface}},
       {"collision", {v.collision, t.collision}},
       {"min_weight", {v.min_weight, t.min_weight}},
       {"force_closure", {v.force_closure, t.force_closure}},
       {"coupling", {v.coupling, t.coupling}},
+      {"edge_margin", {v.edge_margin, t.edge_margin}},
   }};
   WorstViolation worst{"none", 0.0, 0.0};
   for (const auto& [name, value_and_tolerance] : groups) {

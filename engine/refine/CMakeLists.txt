@@ -3,6 +3,7 @@
 add_library(frogger_refine STATIC
   refine_options.cpp
   refine_scene.cpp
+  edge_margin.cpp
   grasp_problem.cpp
   grasp_validation.cpp
   refiner.cpp

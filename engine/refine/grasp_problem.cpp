@@ -3,6 +3,7 @@
 #include <limits>
 #include <utility>
 
+#include "refine/edge_margin.hpp"
 #include "robot/kinematics.hpp"
 
 namespace frogger {
@@ -10,6 +11,8 @@ namespace frogger {
 GraspProblem::GraspProblem(RefineScenePtr scene)
     : scene_(std::move(scene)),
       is_frogger_(scene_->options().method == RefineMethod::kFrogger),
+      edge_margin_(scene_->options().edge_margin),
+      edge_margin_slack_(kEdgeMarginSlackFraction * scene_->options().tolerances.edge_margin),
       kinematics_(scene_->robot()),
       lp_(scene_->num_wrenches()) {
   const RobotModel& robot = scene_->robot();
@@ -35,7 +38,7 @@ GraspProblem::GraspProblem(RefineScenePtr scene)
   q_.setZero(nq);
   objective_gradient_.setZero(nq);
   equality_.setZero(nc + num_coupling + (is_frogger_ ? 0 : 1));
-  inequality_.setZero((is_frogger_ ? 1 : 0) + num_pairs);
+  inequality_.setZero((is_frogger_ ? 1 : 0) + (edge_margin_ > 0.0 ? nc : 0) + num_pairs);
   equality_jacobian_.setZero(equality_.size(), nq);
   inequality_jacobian_.setZero(inequality_.size(), nq);
   // The coupling rows are linear: their Jacobian is A, once and for all.
@@ -46,7 +49,13 @@ int GraspProblem::force_closure_row() const {
   return is_frogger_ ? -1 : num_equalities() - 1;
 }
 int GraspProblem::min_weight_row() const { return is_frogger_ ? 0 : -1; }
-int GraspProblem::collision_row() const { return is_frogger_ ? 1 : 0; }
+int GraspProblem::edge_margin_row() const {
+  if (!(edge_margin_ > 0.0)) return -1;
+  return is_frogger_ ? 1 : 0;
+}
+int GraspProblem::collision_row() const {
+  return (is_frogger_ ? 1 : 0) + (edge_margin_ > 0.0 ? num_contacts() : 0);
+}
 
 void GraspProblem::begin_solve(const Eigen::Matrix3d& R_ref, std::uint64_t hessian_seed) {
   kinematics_.R_ref = R_ref;
@@ -108,6 +117,19 @@ void GraspProblem::evaluate_contacts(const Eigen::Ref<const Eigen::VectorXd>& q)
       dn_dp.setZero();
     }
     p_OC_.col(i) = p_OC;
+
+    if (edge_margin_ > 0.0) {
+      // The ball's normal is the exact gradient (edge_margin.hpp): the metric's normal and its
+      // Hessian term for primitives, the face normal with ∂n/∂p = 0 on meshes.
+      const int row = edge_margin_row() + i;
+      const bool primitive = object.primitive() != nullptr;
+      const Eigen::Matrix3d dn_ball_dp = primitive ? Eigen::Matrix3d(dn_dp) : Eigen::Matrix3d::Zero();
+      Eigen::RowVector3d dg_dp;
+      inequality_[row] = edge_margin_with_gradient(object, p_OC, edge_ball_normal(sdf_), dn_ball_dp, edge_margin_,
+                                                   ball_sdf_, dg_dp) -
+                         edge_margin_slack_;
+      inequality_jacobian_.row(row).noalias() = dg_dp * J_OC;
+    }
   }
 
   const Eigen::Index num_coupling = robot.coupling_A().rows();

@@ -9,12 +9,16 @@
 //                      (A q + b)_r         r = 0..nr−1   coupled joints (rad or m)
 //                      h_fc(q)             Wu only       force-closure residual
 //   c rows, in order:  l̄ − m·l*(q)         FRoGGeR only  robust force closure
+//                      r + s(p_i + r n̄_i) − δ   i = 0..nc−1   edge margin, only when r > 0 (m);
+//                                          δ = kEdgeMarginSlackFraction × tolerances.edge_margin
 //                      d_k − min(φ_k, a)   k = 0..K−1    collision pairs of the CollisionScene (m)
 //
 // Contact point p_i: the fingertip's p_LC in the world (forward kinematics), then in the object
 // frame O; J_i = R_OW J_W,i. Inward normal n_i = −ŝ/‖ŝ‖ with ŝ the SDF's smooth gradient field,
 // ∂n_i/∂p_i = −(I − n nᵀ) ∇²s / ‖ŝ‖. ∂l*/∂W = ν w*ᵀ (MinWeightLp) is chained to q through the
-// contact positions and normals (contact_chain_rule.hpp).
+// contact positions and normals (contact_chain_rule.hpp). Edge margin (edge_margin.hpp, r =
+// RefineOptions::edge_margin): c_i = p_i + r n̄_i, d/dq [r + s(c_i)] = ∇s(c_i)ᵀ (I + r ∂n̄_i/∂p_i) J_i,
+// with n̄_i the inward exact SDF gradient (= n_i for primitives, the face normal on meshes).
 //
 // evaluate(q) computes every value and Jacobian at once and caches them: NLopt asks for the
 // objective and each constraint block separately at the same x. A GraspProblem is the mutable
@@ -58,6 +62,7 @@ class GraspProblem {
   int coupling_row() const { return num_contacts(); }
   int force_closure_row() const;  ///< equality row of h_fc (Wu), −1 for FRoGGeR
   int min_weight_row() const;     ///< inequality row of l̄ − m·l* (FRoGGeR), −1 for Wu
+  int edge_margin_row() const;    ///< first inequality row of the nc edge margins, −1 when r = 0
   int collision_row() const;      ///< first inequality row of the collision pairs
 
   /// Starts a solve: sets the floating base's rotation reference R_ref (R_WB = exp([ω]×) R_ref),
@@ -98,6 +103,8 @@ class GraspProblem {
 
   RefineScenePtr scene_;
   bool is_frogger_;
+  double edge_margin_;        // r (m); 0: no edge-margin rows
+  double edge_margin_slack_;  // δ (m), see edge_margin.hpp
   KinematicsData kinematics_;
   std::optional<CollisionEvaluator> collision_;
   MinWeightLp lp_;
@@ -107,6 +114,7 @@ class GraspProblem {
 
   // Per-evaluation buffers.
   SdfResult sdf_;
+  SdfResult ball_sdf_;  // at the edge-margin ball centre c_i
   Eigen::Matrix3Xd J_WC_;  // 3 × nq, one fingertip at a time
   Eigen::Matrix3Xd p_OC_, n_OC_;
   ContactKinematics contact_kinematics_;

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "common/error.hpp"
+#include "refine/edge_margin.hpp"
 #include "refine/grasp_problem.hpp"
 #include "robot/kinematics.hpp"
 
@@ -57,6 +58,8 @@ GraspEvaluation GraspValidator::evaluate(const Eigen::Ref<const Eigen::VectorXd>
   query_options.hessian =
       options.hessian_method == HessianMethod::kSmooth ? HessianMethod::kSmooth : HessianMethod::kNone;
   SdfResult sdf;
+  const double r = options.edge_margin;
+  if (r > 0.0) out.edge_margins.resize(nc);
   for (int i = 0; i < nc; ++i) {
     const Fingertip& tip = robot.fingertips()[static_cast<size_t>(i)];
     const Eigen::Vector3d p_OC = scene_->X_OW() * point_position(kinematics_, tip.link, tip.p_LC);
@@ -66,7 +69,10 @@ GraspEvaluation GraspValidator::evaluate(const Eigen::Ref<const Eigen::VectorXd>
     out.contact_points_O.col(i) = p_OC;
     out.contact_normals_O.col(i) =
         field.norm() > 1e-12 ? Eigen::Vector3d(-field.normalized()) : Eigen::Vector3d(-Eigen::Vector3d::UnitZ());
+    // Edge margin on the solver's definition: the ball along the exact gradient.
+    if (r > 0.0) out.edge_margins[i] = edge_margin_value(object, p_OC, edge_ball_normal(sdf), r);
   }
+  if (r > 0.0) v.edge_margin = std::max(0.0, out.edge_margins.maxCoeff());
   v.surface = out.surface_distances.cwiseAbs().maxCoeff();
 
   // Metrics on a cold LP, so nothing depends on the solver's warm-start history.
@@ -106,6 +112,7 @@ GraspEvaluation GraspValidator::evaluate(const Eigen::Ref<const Eigen::VectorXd>
       {"min_weight", v.min_weight <= tol.min_weight},
       {"force_closure", v.force_closure <= tol.force_closure},
       {"collision", v.collision <= tol.collision},
+      {"edge_margin", v.edge_margin <= tol.edge_margin},
   };
   out.feasible = true;
   for (const auto& [name, ok] : checks) {

@@ -27,6 +27,7 @@ struct ConstraintViolations {
   double min_weight = 0.0;     ///< (l̄ − m·l*)⁺ (FRoGGeR; 0 for Wu)
   double force_closure = 0.0;  ///< |h_fc| (Wu; 0 for FRoGGeR)
   double coupling = 0.0;       ///< max_r |(A q + b)_r|
+  double edge_margin = 0.0;    ///< max_i (r + s(p_i + r n_i))⁺ (m); 0 when the margin r is off
 };
 
 /// Everything the check found at one configuration.
@@ -46,6 +47,8 @@ struct GraspEvaluation {
   Eigen::Matrix3Xd contact_points_O;   ///< p_i in O (m), 3 × nc
   Eigen::Matrix3Xd contact_normals_O;  ///< inward unit normals in O, 3 × nc
   Eigen::VectorXd surface_distances;   ///< s(p_i) (m), nc
+  /// r + s(p_i + r n_i) (m), nc, with r = RefineOptions::edge_margin; empty when r = 0.
+  Eigen::VectorXd edge_margins;
   Eigen::VectorXd collision_distances; ///< exact φ_k (m), one per CollisionScene pair
   int worst_collision_pair = -1;       ///< index of the pair with the largest d_k − φ_k
 };

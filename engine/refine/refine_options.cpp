@@ -52,6 +52,7 @@ void validate_refine_options(const RefineOptions& o) {
   }
   require_in_range("min_distance (d_min)", o.min_distance, 0.0, 0.1);
   require_in_range("fingertip_penetration (d_pen)", o.fingertip_penetration, 0.0, 0.01);
+  require_in_range("edge_margin", o.edge_margin, 0.0, 0.02);
   require_positive("activation_distance", o.activation_distance);
   if (o.activation_distance <= o.min_distance) {
     reject("activation_distance", "must exceed min_distance", o.activation_distance);
@@ -62,6 +63,7 @@ void validate_refine_options(const RefineOptions& o) {
   require_positive("tolerances.min_weight", o.tolerances.min_weight);
   require_positive("tolerances.force_closure", o.tolerances.force_closure);
   require_positive("tolerances.coupling", o.tolerances.coupling);
+  require_positive("tolerances.edge_margin", o.tolerances.edge_margin);
   require_in_range("xtol_rel", o.xtol_rel, 0.0, 1.0);
   require_in_range("xtol_abs", o.xtol_abs, 0.0, 1.0);
   if (o.max_evaluations < 1) reject("max_evaluations", "must be >= 1", o.max_evaluations);

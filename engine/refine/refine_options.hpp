@@ -29,6 +29,9 @@ struct RefineTolerances {
   double min_weight = 1e-5;     ///< l̄ − m·l* (dimensionless), FRoGGeR only
   double force_closure = 1e-5;  ///< h_fc (Wu only)
   double coupling = 1e-6;       ///< |A q + b| per row (rad or m)
+  /// r + s(p_i + r n_i) (m) when RefineOptions::edge_margin > 0: a contact may be this much
+  /// closer than r to a convex edge (1 mm: twice the surface tolerance, a quarter of r = 4 mm).
+  double edge_margin = 1e-3;
 };
 
 struct RefineOptions {
@@ -45,6 +48,11 @@ struct RefineOptions {
   double activation_distance = 0.03;    ///< pairs farther apart are inactive (m), > d_min
   /// The plane z = 0 of the world is an obstacle (arm on a table; see table_object_pose()).
   bool table = false;
+
+  /// Edge margin r in [0, 0.02] (m), 0 = off: each contact must admit a ball of radius r tangent
+  /// at it inside the object, r + s(p_i + r n_i) ≤ 0 (edge_margin.hpp), which keeps fingertips
+  /// at least r from convex edges, rims and tips (the min-weight metric's "edge-seeking").
+  double edge_margin = 0.0;
 
   RefineTolerances tolerances;
 

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "common/error.hpp"
+#include "refine/edge_margin.hpp"
 #include "robot/base_pose.hpp"
 
 namespace frogger {
@@ -59,6 +60,11 @@ RefineWorkspace::RefineWorkspace(RefineScenePtr scene)
   std::vector<double> inequality_tol = filled(problem_.num_inequalities(), tol.collision);
   if (problem_.min_weight_row() >= 0) {
     inequality_tol[static_cast<size_t>(problem_.min_weight_row())] = tol.min_weight;
+  }
+  for (int i = 0; problem_.edge_margin_row() >= 0 && i < problem_.num_contacts(); ++i) {
+    // The rows are g − δ: NLopt's feasible points then pass the check's g ≤ tolerance.
+    inequality_tol[static_cast<size_t>(problem_.edge_margin_row() + i)] =
+        (1.0 - kEdgeMarginSlackFraction) * tol.edge_margin;
   }
   if (!inequality_tol.empty()) {
     optimizer_.add_inequality_mconstraint(&RefineWorkspace::inequalities, this, inequality_tol);

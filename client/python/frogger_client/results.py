@@ -10,7 +10,7 @@ from .errors import FroggerError
 
 #: The constraint violations of a result, in the order of ConstraintViolations in the proto.
 VIOLATION_NAMES = ("joint_limits", "surface", "collision", "min_weight", "coupling",
-                   "force_closure")
+                   "force_closure", "edge_margin")
 
 
 @dataclass

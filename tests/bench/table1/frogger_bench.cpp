@@ -4,6 +4,7 @@
 //
 //   frogger-bench --robot allegro_rh --objects builtin --trials 20 --methods frogger,wu
 //                 --seed 0 --time-limit 60 --threads 1 --json table1.json [--simulate] [--render DIR]
+//                 [--edge-margin R]
 //
 // --simulate adds the pick-success columns (MuJoCo shaky pickup and six-gravity test of every
 // converged trial's grasp); --render DIR writes DIR/<object>_<method>.png of the grasp with
@@ -56,6 +57,7 @@ struct BenchOptions {
   double friction_coefficient = RefineOptions{}.friction_coefficient;
   double scale = 1.0;
   std::string hessian = "smooth";
+  double edge_margin = 0.0;  // RefineOptions::edge_margin (m), 0: off
   std::string json_path;
   bool simulate = false;
   std::uint64_t sim_seed = 0;
@@ -169,7 +171,7 @@ int run_bench(const BenchOptions& o) {
 
   std::cerr << "frogger-bench: robot " << robot->name() << ", " << objects.size() << " object(s), "
             << o.trials << " trial(s) each, methods " << o.methods << ", seed " << o.seed << ", time limit "
-            << o.time_limit_s << " s, " << o.threads << " thread(s)\n";
+            << o.time_limit_s << " s, edge margin " << o.edge_margin << " m, " << o.threads << " thread(s)\n";
   std::vector<bench::BenchRecord> records;
   std::vector<std::string> object_names;
   nlohmann::json trial_records = nlohmann::json::array();
@@ -191,6 +193,7 @@ int run_bench(const BenchOptions& o) {
       options.hessian_method = hessian;
       options.trial_time_limit_s = o.time_limit_s;
       options.max_solves_per_trial = o.max_solves;
+      options.edge_margin = o.edge_margin;
       // The same seed for every (object, method): both methods start from the same guesses.
       options.seed = o.seed;
       const cli::GraspSetting setting = cli::make_grasp_setting(robot, object.model, options);
@@ -228,8 +231,8 @@ int run_bench(const BenchOptions& o) {
 
   const std::vector<bench::Table1Row> rows = bench::table1_rows(records, methods, object_names);
   std::cout << "robot " << robot->name() << ", objects " << o.objects << ", " << o.trials
-            << " trials per object, seed " << o.seed << ", time limit " << o.time_limit_s << " s, "
-            << o.threads << " thread(s)\n";
+            << " trials per object, seed " << o.seed << ", time limit " << o.time_limit_s << " s, edge margin "
+            << o.edge_margin << " m, " << o.threads << " thread(s)\n";
   bench::print_table1(rows, std::cout);
 
   if (!o.json_path.empty()) {
@@ -251,7 +254,8 @@ int run_bench(const BenchOptions& o) {
     document["options"] = {{"trials", o.trials},     {"seed", o.seed},
                            {"time_limit_s", o.time_limit_s}, {"max_solves_per_trial", o.max_solves},
                            {"threads", o.threads},   {"friction_coefficient", o.friction_coefficient},
-                           {"scale", o.scale},       {"table", !robot->has_floating_base()}};
+                           {"scale", o.scale},       {"table", !robot->has_floating_base()},
+                           {"edge_margin", o.edge_margin}, {"hessian", o.hessian}};
 #ifdef FROGGER_WITH_SIM
     if (o.simulate) document["options"]["simulation"] = cli::sim_options_json(sim_options);
 #endif
@@ -292,6 +296,11 @@ int main(int argc, char** argv) {
   app.add_option("--scale", options.scale, "Multiply mesh lengths by this")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--hessian", options.hessian,
                  "SDF Hessian on mesh objects: smooth (interpolated normals) or paper (seeded random estimate)")
+      ->capture_default_str();
+  app.add_option("--edge-margin", options.edge_margin,
+                 "Keep every contact this far (m) from convex edges and tips: a ball of this radius tangent "
+                 "at the contact must fit inside the object (0: off, at most 0.02)")
+      ->check(CLI::Range(0.0, 0.02))
       ->capture_default_str();
   app.add_option("--json", options.json_path, "Write every trial and the summary to this JSON file");
   app.add_flag("--simulate", options.simulate,

@@ -22,10 +22,11 @@ struct Counts {
   long collision_only = 0;
 };
 
-Counts count_allocations(const std::string& object_name, RefineMethod method) {
+Counts count_allocations(const std::string& object_name, RefineMethod method, double edge_margin = 0.0) {
   if (!test::counting_allocations()) return {};
   RefineOptions options;
   options.method = method;
+  options.edge_margin = edge_margin;
   const RefineScenePtr scene = test::make_scene("allegro_rh", object_name, options);
   const HeuristicSampler sampler = make_sampler(*scene, test::reproducible_sampler_options());
   SamplerWorkspace sampler_workspace(scene->robot());
@@ -83,8 +84,8 @@ Counts count_allocations(const std::string& object_name, RefineMethod method) {
     }
   }
   counts.collision_only = test::allocation_count() - before;
-  std::printf("[%s %s] allocations in %d evaluations: problem %ld, collision alone %ld\n",
-              object_name.c_str(), to_string(method), 6 * static_cast<int>(points.size()),
+  std::printf("[%s %s, edge margin %g] allocations in %d evaluations: problem %ld, collision alone %ld\n",
+              object_name.c_str(), to_string(method), edge_margin, 6 * static_cast<int>(points.size()),
               counts.problem, counts.collision_only);
   return counts;
 }
@@ -101,6 +102,16 @@ TEST(RefineNoAllocation, FroggerEvaluationsOnMesh) {
   if (!test::counting_allocations()) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
   const Counts counts = count_allocations("box", RefineMethod::kFrogger);
   EXPECT_EQ(counts.problem - counts.collision_only, 0);
+}
+
+TEST(RefineNoAllocation, EdgeMarginEvaluations) {
+  if (!test::counting_allocations()) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
+  for (const char* object : {"analytic_box", "box"}) {
+    const Counts counts = count_allocations(object, RefineMethod::kFrogger, 0.004);
+    EXPECT_EQ(counts.problem - counts.collision_only, 0) << object;
+  }
+  const Counts wu = count_allocations("box", RefineMethod::kWu, 0.004);
+  EXPECT_EQ(wu.problem - wu.collision_only, 0);
 }
 
 TEST(RefineNoAllocation, WuEvaluations) {

@@ -60,6 +60,17 @@ TEST(RefineOptions, RejectsOtherOutOfRangeFields) {
   options = {};
   options.tolerances.surface = 0.0;
   EXPECT_THAT(rejection(options), HasSubstr("tolerances.surface"));
+  for (double r : {-1e-3, 0.03, std::numeric_limits<double>::quiet_NaN(),
+                   std::numeric_limits<double>::infinity()}) {
+    options = {};
+    options.edge_margin = r;
+    EXPECT_THAT(rejection(options), HasSubstr("edge_margin")) << "r = " << r;
+  }
+  options = {};
+  options.edge_margin = 0.02;
+  EXPECT_EQ(rejection(options), "");
+  options.tolerances.edge_margin = 0.0;
+  EXPECT_THAT(rejection(options), HasSubstr("tolerances.edge_margin"));
 }
 
 TEST(RefineOptions, SceneCreationValidatesOptions) {

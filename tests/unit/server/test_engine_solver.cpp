@@ -11,6 +11,7 @@
 #include "engine_result_conversion.hpp"
 #include "object/builtin_objects.hpp"
 #include "proto_conversions.hpp"
+#include "refine/refiner.hpp"
 #include "refine/trial_loop.hpp"
 #include "robot/builtin_robots.hpp"
 
@@ -152,6 +153,36 @@ TEST_F(EngineSolver, EvaluateReportsTheEngineCheckAtTheGivenGrasp) {
   }
 }
 
+// The edge margin reaches the engine through the server: a refine on the box with r = 4 mm
+// equals frogger::refine() in-process with the same options (violation included; within the
+// tolerance when feasible), and the scene (keyed by the options) is not the one without it.
+TEST_F(EngineSolver, EdgeMarginRefinesLikeTheEngine) {
+  EngineCandidateSolver solver;
+  CandidateJob j = job(box_, 300);
+  auto settings = std::make_shared<RefineSettings>(*j.settings);
+  settings->edge_margin = 0.004;
+  j.settings = settings;
+  StopSignal stop;
+  const SolveOutcome served = solver.refine(j, stop);
+  ASSERT_TRUE(served.status.ok()) << served.status.error_message();
+  if (served.result.feasible()) {
+    EXPECT_LE(served.result.violations().edge_margin(), settings->tolerances.edge_margin);
+  }
+
+  const RefineScenePtr scene = RefineScene::create(robot_, box_, Eigen::Isometry3d::Identity(), to_engine_options(*settings));
+  RefineWorkspace workspace(scene);
+  RefineControls controls;
+  controls.seed = j.seed;
+  const RefineResult local = frogger::refine(workspace, j.configuration, controls);
+  EXPECT_EQ(served.result.feasible(), local.evaluation.feasible);
+  EXPECT_EQ(served.result.violations().edge_margin(), local.evaluation.violations.edge_margin);
+  EXPECT_EQ(served.result.normalized_min_weight(), local.evaluation.normalized_min_weight);
+  EXPECT_EQ(solver.scenes().size(), 1u);
+  const SolveOutcome without = solver.refine(job(box_, 300), stop);  // no margin: a scene of its own
+  EXPECT_EQ(solver.scenes().size(), 2u);
+  EXPECT_EQ(without.result.violations().edge_margin(), 0.0);  // off: not measured
+}
+
 TEST(AbsoluteQ, MatchesQuaternionComposition) {
   const RobotModelPtr robot = load_builtin_robot("allegro_rh");
   std::mt19937_64 rng(1);
@@ -183,8 +214,12 @@ TEST(EngineOptions, MapEveryApiSetting) {
   api.set_solve_time_limit(2.5);
   api.set_table(true);
   api.set_max_solves_per_trial(4);
+  api.set_edge_margin(0.004);
+  api.mutable_tolerances()->set_edge_margin(2e-3);
   api.set_seed(99);
   const RefineOptions o = to_engine_options(to_refine_settings(api, "options"));
+  EXPECT_EQ(o.edge_margin, 0.004);
+  EXPECT_EQ(o.tolerances.edge_margin, 2e-3);
   EXPECT_EQ(o.method, frogger::RefineMethod::kWu);
   EXPECT_EQ(o.friction_coefficient, 0.5);
   EXPECT_EQ(o.pyramid_sides, 6);

@@ -114,6 +114,18 @@ TEST(RefineSettings, DefaultsAndRangeChecks) {
                 .find("options.tolerances.surface"),
             std::string::npos);
   options.Clear();
+  options.set_edge_margin(0.05);
+  EXPECT_NE(error_of([&] { to_refine_settings(options, "options"); }).find("options.edge_margin"),
+            std::string::npos);
+  options.set_edge_margin(0.004);
+  EXPECT_EQ(to_refine_settings(options, "options").edge_margin, 0.004);
+  EXPECT_EQ(defaults.edge_margin, 0.0);
+  options.Clear();
+  options.mutable_tolerances()->set_edge_margin(-1e-3);
+  EXPECT_NE(error_of([&] { to_refine_settings(options, "options"); })
+                .find("options.tolerances.edge_margin"),
+            std::string::npos);
+  options.Clear();
   options.set_pyramid_sides(2);
   EXPECT_NE(error_of([&] { to_refine_settings(options, "options"); }).find("options.pyramid_sides"),
             std::string::npos);
