@@ -14,6 +14,7 @@ Needs python3-matplotlib (Debian). Non-interactive backend: no display needed.
 
 import argparse
 import json
+import os
 import sys
 
 import matplotlib
@@ -106,6 +107,8 @@ def main():
                         help="pick-success test for the histogram (default: shaky)")
     args = parser.parse_args()
     document = load(args.bench_json)
+    # The prefix may name a folder that does not exist yet (report/table1).
+    os.makedirs(os.path.dirname(args.out) or ".", exist_ok=True)
     lnorm_histogram(document, args.protocol, f"{args.out}_lnorm_hist.png")
     time_cdf(document, f"{args.out}_time_cdf.png")
     print_pick_success(document)
