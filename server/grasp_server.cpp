@@ -88,7 +88,7 @@ void GraspServer::preload_builtins() {
   }
   for (const std::string& name : builtin_object_names()) {
     try {
-      registry_->add_builtin_object(name, load_builtin_object(name));
+      registry_->add_builtin_object(name, load_builtin_object(name), builtin_object_convex_pieces(name));
       logger_->debug("preloaded built-in object '{}'", name);
     } catch (const std::exception& error) {
       logger_->error("built-in object '{}' not available: {}", name, error.what());

@@ -13,7 +13,6 @@
 #include "common/error.hpp"
 #include "frogger/v1/status_code_name.h"
 #include "grasp_simulator.hpp"
-#include "object/builtin_objects.hpp"
 #include "outcome_queue.hpp"
 #include "proto_conversions.hpp"
 
@@ -346,7 +345,7 @@ grpc::Status GraspService::Evaluate(grpc::ServerContext* context,
       auto simulation = std::make_shared<SimulationRequest>();
       simulation->options = request->simulation();
       simulation->object_id = prepared.object.id;
-      if (prepared.object.builtin) simulation->object_pieces = builtin_object_convex_pieces(prepared.object.name);
+      simulation->object_pieces = *prepared.object.convex_pieces;
       prepared.simulation = std::move(simulation);
     }
     return run_batch(JobKind::kEvaluate, context, prepared, request->grasps(), "grasps",

@@ -5,6 +5,8 @@
 
 #include "common/error.hpp"
 #include "content_hash.hpp"
+#include "object/mesh_loading.hpp"
+#include "robot/convex_hull.hpp"
 
 namespace frogger::server {
 
@@ -13,6 +15,33 @@ namespace {
 // Cache keys keep robots and objects apart even if a built-in robot and object shared a name.
 std::string robot_key(const std::string& id) { return "robot/" + id; }
 std::string object_key(const std::string& id) { return "object/" + id; }
+
+// The convex pieces sent with a mesh, their vertices as read (the simulator takes their hulls;
+// kept in file order so that a client simulating the same files in-process gets the same
+// numbers). qhull checks each: fewer than four non-coplanar points could not be collided.
+std::vector<ConvexPiece> read_convex_pieces(const MeshObjectSource& mesh) {
+  std::vector<ConvexPiece> pieces;
+  for (std::size_t i = 0; i < mesh.convex_pieces.size(); ++i) {
+    const MeshFileSource& piece = mesh.convex_pieces[i];
+    const std::string field = "convex_pieces[" + std::to_string(i) + "]";
+    MeshLoadOptions options;
+    options.scale = piece.scale;
+    try {
+      TriangleMesh piece_mesh = read_mesh_bytes(piece.bytes, piece.format, options);
+      (void)convex_hull_of_points(piece_mesh.vertices, field);
+      pieces.push_back(std::move(piece_mesh.vertices));
+    } catch (const InputError& error) {
+      throw InputError(field + ": " + error.what());
+    }
+  }
+  return pieces;
+}
+
+std::size_t convex_pieces_bytes(const std::vector<ConvexPiece>& pieces) {
+  std::size_t bytes = 0;
+  for (const ConvexPiece& piece : pieces) bytes += sizeof(ConvexPiece) + piece.capacity() * sizeof(Eigen::Vector3d);
+  return bytes;
+}
 
 std::string last_path_component(const std::string& filename) {
   const std::size_t slash = filename.find_last_of("/\\");
@@ -72,6 +101,11 @@ std::string object_content_id(const ObjectSource& source) {
     ContentHasher hasher("frogger.object.mesh.v1");
     hasher.add_bytes(mesh->bytes).add_bytes(normalize_format_hint(mesh->format));
     hasher.add_double(mesh->scale);
+    // Only when there are pieces, so that the ids of plain meshes stay what they were.
+    for (const MeshFileSource& piece : mesh->convex_pieces) {
+      hasher.add_bytes("convex_piece").add_bytes(piece.bytes).add_bytes(normalize_format_hint(piece.format));
+      hasher.add_double(piece.scale);
+    }
     return hasher.finish_id();
   }
   const Primitive& primitive = std::get<Primitive>(source);
@@ -135,12 +169,13 @@ Registration<CachedObject> ModelRegistry::register_object(const ObjectSource& so
       options.scale = mesh->scale;
       entry.model = ObjectModel::from_bytes(mesh->bytes, mesh->format, options);
       entry.name = "mesh";
+      entry.convex_pieces = std::make_shared<const std::vector<ConvexPiece>>(read_convex_pieces(*mesh));
     } else {
       const Primitive& primitive = std::get<Primitive>(source);
       entry.model = ObjectModel::from_primitive(primitive);
       entry.name = to_string(primitive.shape);
     }
-    entry.memory_bytes = entry.model->memory_bytes();
+    entry.memory_bytes = entry.model->memory_bytes() + convex_pieces_bytes(*entry.convex_pieces);
     const std::size_t bytes = entry.memory_bytes;
     return decltype(cache_)::Built{std::move(entry), bytes};
   });
@@ -167,9 +202,11 @@ void ModelRegistry::add_builtin_robot(const std::string& name, RobotModelPtr mod
 }
 
 void ModelRegistry::add_builtin_object(const std::string& name,
-                                       std::shared_ptr<const ObjectModel> model) {
+                                       std::shared_ptr<const ObjectModel> model,
+                                       std::vector<ConvexPiece> convex_pieces) {
   CachedObject entry{name, std::move(model), name, true, 0};
-  entry.memory_bytes = entry.model->memory_bytes();
+  entry.convex_pieces = std::make_shared<const std::vector<ConvexPiece>>(std::move(convex_pieces));
+  entry.memory_bytes = entry.model->memory_bytes() + convex_pieces_bytes(*entry.convex_pieces);
   const std::size_t bytes = entry.memory_bytes;
   cache_.insert_pinned(object_key(name), std::move(entry), bytes);
 }

@@ -19,6 +19,7 @@
 #include "model_cache.hpp"
 #include "object/object_model.hpp"
 #include "object/primitive.hpp"
+#include "object/primitive_mesh.hpp"
 #include "robot/robot_model.hpp"
 
 namespace frogger::server {
@@ -31,11 +32,16 @@ struct RobotSource {
   std::vector<std::pair<std::string, std::string>> meshes;
 };
 
-/// A mesh object: the file's bytes, its format hint (extension) and the scale to metres.
-struct MeshObjectSource {
+/// One mesh file: its bytes, its format hint (extension) and the scale to metres.
+struct MeshFileSource {
   std::string bytes;
   std::string format;
   double scale = 1.0;
+};
+
+/// A mesh object, optionally with a convex decomposition for the physics check.
+struct MeshObjectSource : MeshFileSource {
+  std::vector<MeshFileSource> convex_pieces;
 };
 
 using ObjectSource = std::variant<MeshObjectSource, Primitive>;
@@ -43,8 +49,8 @@ using ObjectSource = std::variant<MeshObjectSource, Primitive>;
 /// The content id of a robot: sha256 over URDF, hand spec and the (filename, bytes) pairs
 /// sorted by filename.
 std::string robot_content_id(const RobotSource& source);
-/// The content id of an object: sha256 over (bytes, normalized format, scale) or over the
-/// primitive's shape and dimensions.
+/// The content id of an object: sha256 over (bytes, normalized format, scale) — and each convex
+/// piece's, when there are any — or over the primitive's shape and dimensions.
 std::string object_content_id(const ObjectSource& source);
 
 /// Estimated resident bytes of a robot model (links, joints, collision hulls and their FCL
@@ -64,6 +70,10 @@ struct CachedObject {
   std::string name;  ///< built-in name, or "mesh"/"sphere"/"box"/... for registered objects
   bool builtin = false;
   std::size_t memory_bytes = 0;
+  /// The convex pieces registered with a mesh (their vertices), or those of a non-convex
+  /// built-in; empty: the physics check uses the primitive or the mesh's hull. Never null.
+  std::shared_ptr<const std::vector<ConvexPiece>> convex_pieces =
+      std::make_shared<const std::vector<ConvexPiece>>();
 };
 
 template <typename Entry>
@@ -91,7 +101,9 @@ class ModelRegistry {
 
   /// Pins a built-in model under its readable name.
   void add_builtin_robot(const std::string& name, RobotModelPtr model);
-  void add_builtin_object(const std::string& name, std::shared_ptr<const ObjectModel> model);
+  /// `convex_pieces`: its exact decomposition for the physics check when it is not convex.
+  void add_builtin_object(const std::string& name, std::shared_ptr<const ObjectModel> model,
+                          std::vector<ConvexPiece> convex_pieces = {});
 
   /// Cached models: built-ins first, then registered ones from the most recently used.
   std::vector<CachedRobot> robots() const;

@@ -258,9 +258,22 @@ ObjectSource to_object_source(const v1::RegisterObjectRequest& request) {
       source.bytes = mesh.data();
       source.format = mesh.format();
       if (mesh.has_scale()) source.scale = positive(mesh.scale(), "mesh.scale");
+      require(request.convex_pieces_size() <= 1024,
+              "convex_pieces: at most 1024, got " + std::to_string(request.convex_pieces_size()));
+      for (int i = 0; i < request.convex_pieces_size(); ++i) {
+        const v1::MeshSource& piece = request.convex_pieces(i);
+        const std::string field = "convex_pieces[" + std::to_string(i) + "]";
+        require(!piece.data().empty(), field + ".data: must not be empty");
+        MeshFileSource& out = source.convex_pieces.emplace_back();
+        out.bytes = piece.data();
+        out.format = piece.format();
+        if (piece.has_scale()) out.scale = positive(piece.scale(), field + ".scale");
+      }
       return source;
     }
     case v1::RegisterObjectRequest::kPrimitive: {
+      require(request.convex_pieces_size() == 0,
+              "convex_pieces: only for mesh objects (a primitive is simulated exactly)");
       const v1::Primitive& p = request.primitive();
       try {
         switch (p.shape_case()) {
@@ -321,6 +334,7 @@ void fill_object_info(const CachedObject& object, v1::ObjectInfo* info) {
   info->set_name(object.name);
   info->set_builtin(object.builtin);
   info->set_memory_bytes(object.memory_bytes);
+  info->set_convex_pieces(static_cast<std::uint32_t>(object.convex_pieces->size()));
   v1::ObjectReport* report = info->mutable_report();
   fill_vector(model.bounding_box().lower, report->mutable_aabb_min());
   fill_vector(model.bounding_box().upper, report->mutable_aabb_max());

@@ -13,8 +13,8 @@ namespace frogger::server {
 struct SimulationRequest {
   frogger::v1::SimulationOptions options;  ///< checked by GraspSimulator::check_options()
   std::string object_id;                   ///< the registry id: key of the geometry cache
-  /// The exact convex pieces of a non-convex built-in object (cup, l_bracket); empty: the
-  /// object collides as its primitive or its convex hull.
+  /// The object's convex pieces (registered with the mesh, or a non-convex built-in's); empty:
+  /// the object collides as its primitive or its convex hull.
   std::vector<ConvexPiece> object_pieces;
 };
 

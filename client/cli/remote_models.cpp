@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include <google/protobuf/util/json_util.h>
 
 #include "common/error.hpp"
 #include "object/builtin_objects.hpp"
+#include "object/convex_piece_files.hpp"
 #include "object_spec.hpp"
 #include "robot/base_pose.hpp"
 #include "robot/builtin_robots.hpp"
@@ -22,6 +24,40 @@ std::string remote_robot_id(Client& client, const std::string& spec) {
   return spec;
 }
 
+namespace {
+
+std::string file_bytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  require(static_cast<bool>(in), "cannot read '" + path.string() + "'");
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
+void fill_mesh_source(const std::filesystem::path& path, double scale, v1::MeshSource* source) {
+  source->set_data(file_bytes(path));
+  std::string extension = path.extension().string();
+  if (!extension.empty()) extension.erase(0, 1);
+  source->set_format(extension);
+  source->set_scale(scale);
+}
+
+// A mesh file, with its convex decomposition when a collisions/ directory sits beside it (the
+// server's physics check then collides the pieces, as `frogger simulate` does in-process).
+std::string register_mesh_file(Client& client, const std::filesystem::path& path, double scale) {
+  v1::RegisterObjectRequest request;
+  fill_mesh_source(path, scale, request.mutable_mesh());
+  const std::filesystem::path pieces = find_convex_pieces_directory(path);
+  if (!pieces.empty()) {
+    for (const std::filesystem::path& piece : convex_piece_files(pieces)) {
+      fill_mesh_source(piece, scale, request.add_convex_pieces());
+    }
+  }
+  return client.register_object(request);
+}
+
+}  // namespace
+
 std::string remote_object_id(Client& client, const std::string& spec, double scale) {
   require(scale > 0.0, "--scale: must be > 0");
   const std::vector<std::string> builtins = builtin_object_names();
@@ -29,7 +65,7 @@ std::string remote_object_id(Client& client, const std::string& spec, double sca
     require(scale == 1.0, "--scale: builtin objects are not scaled");
     return spec;
   }
-  if (std::filesystem::exists(spec)) return client.register_object_file(spec, scale);
+  if (std::filesystem::exists(spec)) return register_mesh_file(client, spec, scale);
   require(looks_like_primitive_spec(spec),
           "--object: '" + spec + "' is neither a builtin name, a file nor a primitive spec");
   (void)parse_primitive_spec(spec, "--object");  // validated here; the server builds its own

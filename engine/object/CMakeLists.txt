@@ -3,6 +3,7 @@
 add_library(frogger_object STATIC
   builtin_objects.cpp
   closest_point_triangle.cpp
+  convex_piece_files.cpp
   mass_properties.cpp
   mesh_cleaning.cpp
   mesh_distance_field.cpp

@@ -6,18 +6,13 @@
 #include <sstream>
 
 #include "common/error.hpp"
+#include "object/convex_piece_files.hpp"
 #include "object/mass_properties.hpp"
 #include "object/mesh_loading.hpp"
 #include "robot/convex_hull.hpp"
 
 namespace frogger {
 namespace {
-
-bool is_piece_file(const std::filesystem::path& path) {
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext == ".obj" || ext == ".stl" || ext == ".ply" || ext == ".off";
-}
 
 double hull_volume(const ConvexHull& hull) {
   TriangleMesh mesh{hull.vertices, hull.triangles};
@@ -35,31 +30,12 @@ const char* to_string(ObjectCollisionKind kind) {
   return "unknown";
 }
 
-std::filesystem::path find_convex_pieces_directory(const std::filesystem::path& mesh_path) {
-  std::error_code error;
-  const std::filesystem::path directory = mesh_path.parent_path() / "collisions";
-  if (!std::filesystem::is_directory(directory, error)) return {};
-  for (const auto& entry : std::filesystem::directory_iterator(directory, error)) {
-    if (entry.is_regular_file() && is_piece_file(entry.path())) return directory;
-  }
-  return {};
-}
-
 std::vector<std::vector<Eigen::Vector3d>> load_convex_pieces(const std::filesystem::path& directory,
                                                              double scale) {
-  std::error_code error;
-  require(std::filesystem::is_directory(directory, error),
-          "convex pieces: '" + directory.string() + "' is not a directory");
-  std::vector<std::filesystem::path> files;
-  for (const auto& entry : std::filesystem::directory_iterator(directory, error)) {
-    if (entry.is_regular_file() && is_piece_file(entry.path())) files.push_back(entry.path());
-  }
-  require(!files.empty(), "convex pieces: no mesh file in '" + directory.string() + "'");
-  std::sort(files.begin(), files.end());
   MeshLoadOptions options;
   options.scale = scale;
   std::vector<std::vector<Eigen::Vector3d>> pieces;
-  for (const auto& file : files) {
+  for (const auto& file : convex_piece_files(directory)) {
     TriangleMesh mesh = read_mesh_file(file, options);
     require(mesh.vertices.size() >= 4, "convex pieces: '" + file.string() + "' has fewer than 4 vertices");
     pieces.push_back(std::move(mesh.vertices));

@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include "object/convex_piece_files.hpp"
 #include "object/object_model.hpp"
 
 namespace frogger {
@@ -32,11 +33,8 @@ struct ObjectCollisionGeometry {
   std::vector<std::string> warnings;
 };
 
-/// The decomposition that belongs to a mesh file, if any: the directory `collisions/` next to
-/// it holding mesh files (<dir>/collisions/*.obj|stl|ply). Empty path when there is none.
-std::filesystem::path find_convex_pieces_directory(const std::filesystem::path& mesh_path);
-
-/// Reads every mesh file in `directory` (sorted by name; lengths × `scale`) as one piece.
+/// Reads every mesh file (convex_piece_files(), the collisions/ convention; the directory of a
+/// mesh file: find_convex_pieces_directory()) in `directory` (sorted by name; lengths × `scale`) as one piece.
 /// InputError naming the file for an unreadable one, or when there is no mesh at all.
 std::vector<std::vector<Eigen::Vector3d>> load_convex_pieces(const std::filesystem::path& directory,
                                                              double scale);

@@ -154,11 +154,13 @@ class Client:
         return Robot.from_message(response.robot, response.already_registered)
 
     def register_object(self, mesh_path: str, *, scale: Optional[float] = None,
-                        mesh_format: Optional[str] = None,
+                        mesh_format: Optional[str] = None, convex_pieces: Sequence[str] = (),
                         timeout: Optional[float] = None) -> GraspObject:
-        """Registers a mesh file (any format assimp reads); ``scale`` converts it to metres."""
+        """Registers a mesh file (any format assimp reads); ``scale`` converts it to metres.
+        ``convex_pieces``: files of its convex decomposition, for the physics check."""
         return self.register_object_request(
-            object_request_from_mesh(mesh_path, scale, mesh_format), timeout=timeout)
+            object_request_from_mesh(mesh_path, scale, mesh_format, convex_pieces),
+            timeout=timeout)
 
     def register_primitive(self, shape: str, *, timeout: Optional[float] = None,
                            **dimensions) -> GraspObject:

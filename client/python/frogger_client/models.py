@@ -57,6 +57,7 @@ class GraspObject:
     volume: float
     warnings: Tuple[str, ...]
     already_registered: bool = False
+    convex_pieces: int = 0  # convex decomposition pieces registered with it (physics check)
     message: Optional["pb.ObjectInfo"] = field(default=None, repr=False, compare=False)
 
     @classmethod
@@ -67,7 +68,7 @@ class GraspObject:
                    aabb_max=np.array([report.aabb_max.x, report.aabb_max.y, report.aabb_max.z]),
                    watertight=report.watertight, volume=report.volume,
                    warnings=tuple(report.warnings), already_registered=already_registered,
-                   message=info)
+                   convex_pieces=info.convex_pieces, message=info)
 
 
 def _read_bytes(path: str, what: str) -> bytes:
@@ -124,15 +125,23 @@ def robot_request_from_files(urdf_path: str, hand_spec_path: str,
 
 
 def object_request_from_mesh(mesh_path: str, scale: Optional[float] = None,
-                             mesh_format: Optional[str] = None) -> "pb.RegisterObjectRequest":
-    """A RegisterObjectRequest for a mesh file; ``scale`` turns its units into metres."""
-    data = _read_bytes(mesh_path, "mesh")
-    if mesh_format is None:
-        mesh_format = os.path.splitext(mesh_path)[1].lstrip(".").lower()
-    source = pb.MeshSource(data=data, format=mesh_format)
-    if scale is not None:
-        source.scale = float(scale)
-    return pb.RegisterObjectRequest(mesh=source)
+                             mesh_format: Optional[str] = None,
+                             convex_pieces: Sequence[str] = ()) -> "pb.RegisterObjectRequest":
+    """A RegisterObjectRequest for a mesh file; ``scale`` turns its units into metres.
+    ``convex_pieces``: mesh files of a convex decomposition (e.g. a YCB ``collisions/``
+    folder), scaled alike, for the server's physics check (Evaluate with ``simulation``)."""
+
+    def source_of(path: str, what: str, file_format: Optional[str]) -> "pb.MeshSource":
+        if file_format is None:
+            file_format = os.path.splitext(path)[1].lstrip(".").lower()
+        source = pb.MeshSource(data=_read_bytes(path, what), format=file_format)
+        if scale is not None:
+            source.scale = float(scale)
+        return source
+
+    return pb.RegisterObjectRequest(
+        mesh=source_of(mesh_path, "mesh", mesh_format),
+        convex_pieces=[source_of(p, f"convex_pieces[{i}]", None) for i, p in enumerate(convex_pieces)])
 
 
 def object_request_from_primitive(shape: str, **dimensions) -> "pb.RegisterObjectRequest":

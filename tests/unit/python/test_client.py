@@ -136,6 +136,26 @@ class LiveServerTest(unittest.TestCase):
         self.assertAlmostEqual(box.volume, 0.1 * 0.06 * 0.2, places=12)
         self.assertEqual(self.client.object(box.id).id, box.id)
 
+    def test_register_mesh_with_convex_pieces(self):
+        import tempfile
+        bracket = os.path.join(ASSETS, "objects", "l_bracket.obj")
+        with tempfile.TemporaryDirectory() as folder:
+            pieces = []
+            # The bracket's two boxes (builtin: legs 80 x 60 mm, 12 mm thick, 32 mm wide).
+            for name, lo, hi in (("a", (-0.04, -0.016, -0.03), (0.04, 0.016, -0.018)),
+                                 ("b", (-0.04, -0.016, -0.018), (-0.028, 0.016, 0.03))):
+                path = os.path.join(folder, name + ".obj")
+                with open(path, "w") as out:
+                    for i in range(8):
+                        out.write("v %g %g %g\n" % tuple(hi[k] if i >> k & 1 else lo[k] for k in range(3)))
+                    out.write("f 1 3 4\nf 1 4 2\nf 5 6 8\nf 5 8 7\nf 1 2 6\nf 1 6 5\n"
+                              "f 3 7 8\nf 3 8 4\nf 1 5 7\nf 1 7 3\nf 2 4 8\nf 2 8 6\n")
+                pieces.append(path)
+            plain = self.client.register_object(bracket)
+            split = self.client.register_object(bracket, convex_pieces=pieces)
+        self.assertEqual((plain.convex_pieces, split.convex_pieces), (0, 2))
+        self.assertNotEqual(plain.id, split.id)
+
     def test_bad_input_surfaces_as_froggererror(self):
         with self.assertRaises(fc.FroggerError) as caught:
             self.client.register_primitive("sphere", radius=-1.0)

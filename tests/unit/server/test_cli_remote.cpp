@@ -5,6 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -120,6 +121,50 @@ TEST_F(CliRemote, SimulateOnTheServerEqualsInProcess) {
     EXPECT_EQ(a["simulations"][i], b["simulations"][i]) << "trial " << i;
   }
   EXPECT_EQ(a["summary"], b["summary"]);
+}
+
+// An axis-aligned box [lo, hi] as an OBJ file (outward triangles).
+void write_box_obj(const fs::path& path, const std::array<double, 3>& lo, const std::array<double, 3>& hi) {
+  std::ofstream out(path);
+  for (int i = 0; i < 8; ++i) {
+    out << "v " << ((i & 1) ? hi[0] : lo[0]) << " " << ((i & 2) ? hi[1] : lo[1]) << " " << ((i & 4) ? hi[2] : lo[2])
+        << "\n";
+  }
+  out << "f 1 3 4\nf 1 4 2\nf 5 6 8\nf 5 8 7\nf 1 2 6\nf 1 6 5\nf 3 7 8\nf 3 8 4\nf 1 5 7\nf 1 7 3\n"
+         "f 2 4 8\nf 2 8 6\n";
+}
+
+// A mesh file with a collisions/ directory beside it (the ../shared/ycb layout): the CLI sends
+// the pieces with the mesh, so the server's physics check collides the same pieces as the
+// in-process one and the outcomes are identical.
+TEST_F(CliRemote, MeshWithCollisionsDirectorySimulatesTheSameRemotely) {
+  ASSERT_FALSE(server_->target().empty());
+  const fs::path dir = temp_path("cli_remote_bracket");
+  fs::create_directories(dir / "collisions");
+  fs::copy_file(fs::path(FROGGER_ASSETS_DIR) / "objects" / "l_bracket.obj", dir / "bracket.obj",
+                fs::copy_options::overwrite_existing);
+  // The bracket's two boxes (builtin_objects: legs 80 x 60 mm, 12 mm thick, 32 mm wide, centred).
+  write_box_obj(dir / "collisions" / "a.obj", {-0.04, -0.016, -0.03}, {0.04, 0.016, -0.018});
+  write_box_obj(dir / "collisions" / "b.obj", {-0.04, -0.016, -0.018}, {-0.028, 0.016, 0.03});
+  const fs::path refined = temp_path("cli_remote_bracket_refined.json");
+  const RunResult r =
+      run("refine --robot allegro_rh --object " + (dir / "bracket.obj").string() + " --n 2 --seed 2 --json " + refined.string());
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  const fs::path local = temp_path("cli_remote_bracket_local.json");
+  const fs::path remote = temp_path("cli_remote_bracket_remote.json");
+  ASSERT_EQ(run("simulate " + refined.string() + " --all --no-gravity-test --json " + local.string()).exit_status, 0);
+  const RunResult s_remote =
+      run("simulate " + refined.string() + " --all --no-gravity-test --json " + remote.string() + server());
+  ASSERT_EQ(s_remote.exit_status, 0) << s_remote.output;
+  nlohmann::json a = read_json(local), b = read_json(remote);
+  EXPECT_EQ(a["object_geometry"], "convex_pieces");
+  EXPECT_EQ(b["object_geometry"], "convex_pieces");
+  ASSERT_EQ(a["simulations"].size(), b["simulations"].size());
+  for (size_t i = 0; i < a["simulations"].size(); ++i) {
+    a["simulations"][i].erase("wall_time_s");
+    b["simulations"][i].erase("wall_time_s");
+    EXPECT_EQ(a["simulations"][i], b["simulations"][i]) << "trial " << i;
+  }
 }
 #endif
 

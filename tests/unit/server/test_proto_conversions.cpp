@@ -154,11 +154,16 @@ TEST(ContentIds, SameContentSameIdDifferentContentDifferentId) {
   const ObjectSource c = Primitive::sphere(0.06);
   EXPECT_EQ(object_content_id(a), object_content_id(b));
   EXPECT_NE(object_content_id(a), object_content_id(c));
-  const ObjectSource mesh1 = MeshObjectSource{"bytes", "OBJ", 1.0};
-  const ObjectSource mesh2 = MeshObjectSource{"bytes", "obj", 1.0};
-  const ObjectSource mesh3 = MeshObjectSource{"bytes", "obj", 0.001};
+  const ObjectSource mesh1 = MeshObjectSource{{"bytes", "OBJ", 1.0}, {}};
+  const ObjectSource mesh2 = MeshObjectSource{{"bytes", "obj", 1.0}, {}};
+  const ObjectSource mesh3 = MeshObjectSource{{"bytes", "obj", 0.001}, {}};
   EXPECT_EQ(object_content_id(mesh1), object_content_id(mesh2));  // the hint is normalized
   EXPECT_NE(object_content_id(mesh1), object_content_id(mesh3));
+  // Convex pieces are part of the content.
+  const ObjectSource pieces1 = MeshObjectSource{{"bytes", "obj", 1.0}, {{"p", "obj", 1.0}}};
+  const ObjectSource pieces2 = MeshObjectSource{{"bytes", "obj", 1.0}, {{"q", "obj", 1.0}}};
+  EXPECT_NE(object_content_id(mesh2), object_content_id(pieces1));
+  EXPECT_NE(object_content_id(pieces1), object_content_id(pieces2));
 
   RobotSource r1{"<robot/>", "{}", {{"b.stl", "B"}, {"a.stl", "A"}}};
   RobotSource r2{"<robot/>", "{}", {{"a.stl", "A"}, {"b.stl", "B"}}};

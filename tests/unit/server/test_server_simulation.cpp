@@ -1,14 +1,17 @@
 // Evaluate's physics check on the real frogger-server (label integration, built with MuJoCo):
 // the server's SimulationResult equals engine/sim's simulate_grasp() run in this process on the
 // same q (an independent path: no server code), a grasp with the fingers off the object fails,
-// the non-convex built-ins simulate as their convex pieces, bad options are rejected naming
-// the field, and a deadline stops a simulation without stopping the server.
+// the non-convex built-ins and meshes registered with a decomposition simulate as their convex
+// pieces, bad options and pieces are rejected naming the field, and a deadline stops a
+// simulation without stopping the server.
 #include <gtest/gtest.h>
 
 #include <chrono>
 
 #include "frogger/client/client.hpp"
 #include "object/builtin_objects.hpp"
+#include "object/mesh_loading.hpp"
+#include "robot/convex_hull.hpp"
 #include "robot/base_pose.hpp"
 #include "robot/builtin_robots.hpp"
 #include "server_process.hpp"
@@ -119,6 +122,59 @@ TEST_F(ServerSimulation, FingersOffTheObjectFailAndNonConvexBuiltinsUseTheirPiec
   EXPECT_EQ(r.object_geometry(), "convex_pieces");
   EXPECT_EQ(r.gravity_episodes_size(), 0);
   EXPECT_TRUE(r.warnings().empty()) << r.warnings(0);
+}
+
+// A mesh registered with its convex decomposition collides as the pieces; the same mesh
+// without them as its hull, with the warning; bad pieces are refused naming the field.
+TEST_F(ServerSimulation, RegisteredMeshCollidesAsItsConvexPieces) {
+  Client client(options());
+  v1::RegisterObjectRequest plain;
+  plain.mutable_mesh()->set_data(to_obj_text(builtin_object_mesh("l_bracket"), "l_bracket"));
+  plain.mutable_mesh()->set_format("obj");
+  v1::RegisterObjectRequest with_pieces = plain;
+  for (const ConvexPiece& piece : builtin_object_convex_pieces("l_bracket")) {
+    const ConvexHull hull = convex_hull_of_points(piece, "piece");
+    v1::MeshSource* source = with_pieces.add_convex_pieces();
+    source->set_data(to_obj_text(TriangleMesh{hull.vertices, hull.triangles}, "piece"));
+    source->set_format("obj");
+  }
+  const std::string plain_id = client.register_object(plain);
+  v1::ObjectInfo info;
+  const std::string pieces_id = client.register_object(with_pieces, &info);
+  EXPECT_NE(plain_id, pieces_id);  // the pieces are part of the content
+  EXPECT_EQ(info.convex_pieces(), 2u);
+
+  for (const auto& [id, kind] : {std::pair{plain_id, "convex_hull"}, std::pair{pieces_id, "convex_pieces"}}) {
+    v1::EvaluateRequest far = request(id, sphere_grasp_->q());
+    v1::JointVector* q = far.mutable_grasps(0)->mutable_q();
+    q->set_values(2, q->values(2) + 0.3);
+    far.mutable_simulation()->set_gravity_test(false);
+    const v1::SimulationResult r = client.evaluate(far).at(0).simulation();
+    EXPECT_EQ(r.object_geometry(), kind);
+    const bool warned = r.warnings_size() > 0 && r.warnings(0).find("non-convex") != std::string::npos;
+    EXPECT_EQ(warned, std::string(kind) == "convex_hull") << kind;
+  }
+
+  const auto refused = [&](const v1::RegisterObjectRequest& bad) {
+    try {
+      client.register_object(bad);
+    } catch (const ClientError& e) {
+      EXPECT_EQ(e.code(), grpc::StatusCode::INVALID_ARGUMENT);
+      return e.server_message();
+    }
+    return std::string("accepted");
+  };
+  v1::RegisterObjectRequest garbage = plain;
+  garbage.add_convex_pieces()->set_data("not a mesh at all");
+  EXPECT_NE(refused(garbage).find("convex_pieces[0]"), std::string::npos);
+  v1::RegisterObjectRequest flat = plain;  // four coplanar points: no volume to collide
+  flat.add_convex_pieces()->set_data("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n");
+  flat.mutable_convex_pieces(0)->set_format("obj");
+  EXPECT_NE(refused(flat).find("convex_pieces[0]"), std::string::npos);
+  v1::RegisterObjectRequest primitive;
+  primitive.mutable_primitive()->mutable_sphere()->set_radius(0.03);
+  *primitive.add_convex_pieces() = plain.mesh();
+  EXPECT_NE(refused(primitive).find("convex_pieces"), std::string::npos);
 }
 
 TEST_F(ServerSimulation, BadOptionsNameTheField) {
