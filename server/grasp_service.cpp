@@ -345,7 +345,7 @@ grpc::Status GraspService::Evaluate(grpc::ServerContext* context,
       auto simulation = std::make_shared<SimulationRequest>();
       simulation->options = request->simulation();
       simulation->object_id = prepared.object.id;
-      simulation->object_pieces = *prepared.object.convex_pieces;
+      simulation->object_pieces = prepared.object.convex_pieces;
       prepared.simulation = std::move(simulation);
     }
     return run_batch(JobKind::kEvaluate, context, prepared, request->grasps(), "grasps",

@@ -97,7 +97,7 @@ struct GraspSimulator::Impl {
     if (it == geometries.end()) {
       if (geometries.size() >= kMaxObjects) geometries.clear();
       auto built = std::make_shared<const ObjectCollisionGeometry>(
-          object_collision_geometry(*job.object, request.object_pieces));
+          object_collision_geometry(*job.object, *request.object_pieces));
       it = geometries.emplace(request.object_id, std::move(built)).first;
     }
     return it->second;

@@ -2,6 +2,7 @@
 // What Evaluate's physics check needs besides the grasp (EvaluateRequest.simulation): the
 // validated options, and which object it is, for the cache of its simulator geometry.
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -15,7 +16,8 @@ struct SimulationRequest {
   std::string object_id;                   ///< the registry id: key of the geometry cache
   /// The object's convex pieces (registered with the mesh, or a non-convex built-in's); empty:
   /// the object collides as its primitive or its convex hull.
-  std::vector<ConvexPiece> object_pieces;
+  /// Shared with the registry's entry: no copy per request. Never null.
+  std::shared_ptr<const std::vector<ConvexPiece>> object_pieces;
 };
 
 }  // namespace frogger::server
