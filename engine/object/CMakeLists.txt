@@ -8,15 +8,17 @@ add_library(frogger_object STATIC
   mesh_cleaning.cpp
   mesh_distance_field.cpp
   mesh_loading.cpp
+  mesh_size_precheck.cpp
   object_model.cpp
   oriented_bounding_box.cpp
   primitive.cpp
   primitive_mesh.cpp
+  sealed_io_system.cpp
   triangle_bvh.cpp
   winding_number.cpp
 )
 target_include_directories(frogger_object PUBLIC ${PROJECT_SOURCE_DIR}/engine)
 target_link_libraries(frogger_object
   PUBLIC frogger_common Eigen3::Eigen
-  PRIVATE frogger_warnings assimp::assimp)
+  PRIVATE frogger_warnings assimp::assimp nlohmann_json::nlohmann_json)
 set_target_properties(frogger_object PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,4 +1,5 @@
-# frogger_robot: RobotModel (URDF + hand spec), convex hulls of meshes, kinematics.
+# frogger_robot: RobotModel (URDF + hand spec), convex hulls of meshes (read by frogger_object's
+# mesh loader, the process's only one), kinematics.
 find_package(Qhull REQUIRED)
 find_package(tinyxml2 REQUIRED)
 
@@ -13,5 +14,5 @@ add_library(frogger_robot STATIC
   urdf_validation.cpp)
 target_link_libraries(frogger_robot
   PUBLIC frogger_common Eigen3::Eigen fcl
-  PRIVATE frogger_warnings urdfdom::urdfdom_model assimp::assimp Qhull::qhull_r tinyxml2::tinyxml2
+  PRIVATE frogger_warnings frogger_object urdfdom::urdfdom_model Qhull::qhull_r tinyxml2::tinyxml2
           nlohmann_json::nlohmann_json)

@@ -5,14 +5,12 @@
 #include <map>
 #include <memory>
 
-#include <assimp/Importer.hpp>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
 extern "C" {
 #include <libqhull_r/qhull_ra.h>
 }
 
 #include "common/error.hpp"
+#include "object/mesh_loading.hpp"
 
 namespace frogger {
 namespace {
@@ -102,27 +100,22 @@ ConvexHull convex_hull_of_points(const std::vector<Eigen::Vector3d>& points, con
 
 ConvexHull convex_hull_of_mesh(const std::string& mesh_bytes, const std::string& filename,
                                const Eigen::Vector3d& scale) {
-  require(!mesh_bytes.empty(), "mesh '" + filename + "': file is empty");
-  Assimp::Importer importer;
-  const std::string extension = std::filesystem::path(filename).extension().string();
-  const std::string hint = extension.empty() ? std::string() : extension.substr(1);
-  const aiScene* scene =
-      importer.ReadFileFromMemory(mesh_bytes.data(), mesh_bytes.size(),
-                                  aiProcess_PreTransformVertices | aiProcess_JoinIdenticalVertices,
-                                  hint.c_str());
-  if (scene == nullptr) {
-    throw InputError("mesh '" + filename + "': cannot be read: " + importer.GetErrorString());
-  }
+  const std::string what = "mesh '" + filename + "'";
+  require(!mesh_bytes.empty(), what + ": file is empty");
+  require(scale.allFinite() && (scale.array() > 0.0).all() && scale.maxCoeff() <= 1e6,
+          what + ": scale must be finite, > 0 and at most 1e6 per axis");
+  // The process's one hardened loader (format allowlist, no external files, caps, index and
+  // NaN checks); the per-axis URDF scale is applied after it.
+  MeshLoadOptions options;
+  options.max_triangles = kMaxLinkMeshTriangles;
+  options.max_vertices = 3 * kMaxLinkMeshTriangles;
+  const std::string format = normalize_format_hint(std::filesystem::path(filename).extension().string());
+  const TriangleMesh mesh = read_mesh_bytes(mesh_bytes, format, options, what);
   std::vector<Eigen::Vector3d> points;
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-    const aiMesh* mesh = scene->mMeshes[m];
-    for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
-      const aiVector3D& p = mesh->mVertices[v];
-      points.emplace_back(scale.x() * p.x, scale.y() * p.y, scale.z() * p.z);
-    }
-  }
-  require(!points.empty(), "mesh '" + filename + "': has no vertices");
-  return convex_hull_of_points(points, "mesh '" + filename + "'");
+  points.reserve(mesh.vertices.size());
+  for (const Eigen::Vector3d& p : mesh.vertices) points.push_back(scale.cwiseProduct(p));
+  require(!points.empty(), what + ": has no vertices");
+  return convex_hull_of_points(points, what);
 }
 
 }  // namespace frogger

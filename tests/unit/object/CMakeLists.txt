@@ -15,3 +15,8 @@ set_tests_properties(object_mesh_fuzz_test object_model_test PROPERTIES
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_assimp.supp")
 frogger_add_test(object_builtin_convex_pieces_test SOURCES builtin_convex_pieces_test.cpp
   LIBS frogger_object frogger_robot LABELS unit)
+# The hardened loader: sealed IO, allowlist, external references, size prechecks (issue 12).
+frogger_add_test(object_mesh_loader_hardening_test SOURCES mesh_loader_hardening_test.cpp
+  LIBS frogger_object frogger_robot assimp::assimp LABELS unit)
+set_tests_properties(object_mesh_loader_hardening_test PROPERTIES
+  ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_assimp.supp")
