@@ -178,6 +178,27 @@ void precheck_off(std::string_view bytes, const std::string& source, const MeshS
               " bytes of data can hold");
   require_at_most(*vertices, limits.max_vertices, source, "vertices", "max_vertices");
   require_at_most(*faces, limits.max_triangles, source, "faces", "max_triangles");
+  // assimp's OFF reader clamps an out-of-range face index to the last vertex (a silently
+  // different mesh): refuse those here. Vertex lines come first, then "n i_1 ... i_n" faces.
+  std::uint64_t vertex_lines = 0;
+  std::uint64_t face = 0;
+  while (pos < bytes.size() && face < *faces) {
+    const std::vector<std::string_view> t = tokens_of(next_line(bytes, pos));
+    if (t.empty() || t[0].front() == '#') continue;
+    if (vertex_lines < *vertices) {
+      ++vertex_lines;
+      continue;
+    }
+    const std::optional<std::uint64_t> corners = parse_count(t[0]);
+    if (!corners) return;  // not an OFF face line: assimp reports it
+    for (std::size_t k = 1; k < t.size() && k <= *corners; ++k) {
+      const std::optional<std::uint64_t> index = parse_count(t[k]);
+      require(!index || *index < *vertices,
+              source + ": OFF face " + count_text(face) + " refers to vertex " +
+                  std::string(t[k].substr(0, 20)) + ", the file has " + count_text(*vertices));
+    }
+    ++face;
+  }
 }
 
 // Deepest nesting of arrays and objects, counted outside strings.
