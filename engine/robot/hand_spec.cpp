@@ -17,6 +17,12 @@ namespace {
 
 using nlohmann::json;
 
+// Sizes a hand spec cannot sensibly exceed; refused before any work grows with them.
+constexpr std::size_t kMaxHandSpecBytes = std::size_t{1} << 20;
+constexpr std::size_t kMaxFingertips = 32;
+constexpr std::size_t kMaxIgnoredCollisionPairs = 65536;
+constexpr double kMaxHandSpecNumber = 1e6;
+
 // Reads typed values out of the JSON tree; every error names the source and the key path.
 class SpecReader {
  public:
@@ -49,6 +55,7 @@ class SpecReader {
     if (!value.is_number()) fail(where, "must be a number");
     const double x = value.get<double>();
     if (!std::isfinite(x)) fail(where, "must be finite");
+    if (std::abs(x) > kMaxHandSpecNumber) fail(where, "must be within ±1e6");
     return x;
   }
 
@@ -72,6 +79,9 @@ class SpecReader {
 }  // namespace
 
 HandSpec parse_hand_spec(const std::string& json_text, const std::string& source) {
+  require(json_text.size() <= kMaxHandSpecBytes,
+          source + ": hand spec has " + std::to_string(json_text.size()) + " bytes, more than " +
+              std::to_string(kMaxHandSpecBytes));
   json root;
   try {
     root = json::parse(json_text);
@@ -100,6 +110,10 @@ HandSpec parse_hand_spec(const std::string& json_text, const std::string& source
   if (!fingertips.is_array() || fingertips.empty()) {
     reader.fail("'fingertips'", "must be a non-empty array");
   }
+  if (fingertips.size() > kMaxFingertips) {
+    reader.fail("'fingertips'", "at most " + std::to_string(kMaxFingertips) + ", got " +
+                                    std::to_string(fingertips.size()));
+  }
   for (size_t i = 0; i < fingertips.size(); ++i) {
     const std::string where = "fingertips[" + std::to_string(i) + "]";
     const json& tip = fingertips[i];
@@ -110,7 +124,7 @@ HandSpec parse_hand_spec(const std::string& json_text, const std::string& source
     f.contact_point =
         reader.vector3(reader.member(tip, "contact_point", where), where + ".contact_point");
     f.radius = reader.number(reader.member(tip, "radius", where), where + ".radius");
-    if (f.radius <= 0.0) reader.fail(where + ".radius", "must be positive");
+    if (f.radius <= 0.0 || f.radius > 0.1) reader.fail(where + ".radius", "must be positive and at most 0.1 m");
     spec.fingertips.push_back(std::move(f));
   }
 
@@ -137,6 +151,10 @@ HandSpec parse_hand_spec(const std::string& json_text, const std::string& source
   if (root.contains("ignore_collision_pairs")) {
     const json& pairs = root["ignore_collision_pairs"];
     if (!pairs.is_array()) reader.fail("'ignore_collision_pairs'", "must be an array of pairs");
+    if (pairs.size() > kMaxIgnoredCollisionPairs) {
+      reader.fail("'ignore_collision_pairs'", "at most " + std::to_string(kMaxIgnoredCollisionPairs) +
+                                                  " pairs, got " + std::to_string(pairs.size()));
+    }
     for (size_t i = 0; i < pairs.size(); ++i) {
       const std::string where = "ignore_collision_pairs[" + std::to_string(i) + "]";
       if (!pairs[i].is_array() || pairs[i].size() != 2) {

@@ -15,6 +15,8 @@ namespace {
 
 using tinyxml2::XMLElement;
 
+constexpr double kMaxUrdfNumber = 1e6;
+
 class UrdfChecker {
  public:
   explicit UrdfChecker(std::string source) : source_(std::move(source)) {}
@@ -35,18 +37,24 @@ class UrdfChecker {
     std::vector<double> values;
     std::istringstream stream(text);
     std::string token;
+    bool extra = false;
     while (stream >> token) {
+      if (values.size() == count) {  // reported below without reading the rest
+        extra = true;
+        break;
+      }
       double value = 0.0;
       const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), value);
       if (error != std::errc() || end != token.data() + token.size()) {
         fail(element, where, "'" + token + "' is not a number");
       }
       if (!std::isfinite(value)) fail(element, where, "'" + token + "' is not finite (NaN or inf)");
+      if (std::abs(value) > kMaxUrdfNumber) fail(element, where, "'" + token + "' is beyond ±1e6");
       values.push_back(value);
     }
-    if (values.size() != count) {
+    if (extra || values.size() != count) {
       fail(element, where, "expected " + std::to_string(count) + " numbers, got " +
-                               std::to_string(values.size()));
+                               (extra ? std::string("more") : std::to_string(values.size())));
     }
     return values;
   }
@@ -94,7 +102,44 @@ class UrdfChecker {
     }
   }
 
+  // Counts the elements first, so that absurd sizes are refused before any work that grows
+  // faster than the document (collision pairs are quadratic in the links).
+  void check_sizes(const XMLElement* robot) const {
+    std::size_t links = 0;
+    std::size_t joints = 0;
+    std::size_t collisions = 0;
+    for (const XMLElement* child = robot->FirstChildElement(); child != nullptr;
+         child = child->NextSiblingElement()) {
+      const std::string name = child->Name();
+      if (name == "link") {
+        if (++links > kMaxUrdfLinks) {
+          fail(child, "<robot>", "more than " + std::to_string(kMaxUrdfLinks) + " links");
+        }
+        std::size_t here = 0;
+        for (const XMLElement* c = child->FirstChildElement("collision"); c != nullptr;
+             c = c->NextSiblingElement("collision")) {
+          if (++here > kMaxUrdfCollisionsPerLink) {
+            fail(c, "<link>", "more than " + std::to_string(kMaxUrdfCollisionsPerLink) +
+                                  " <collision> elements");
+          }
+          if (++collisions > kMaxUrdfCollisions) {
+            fail(c, "<robot>", "more than " + std::to_string(kMaxUrdfCollisions) +
+                                   " <collision> elements in all");
+          }
+        }
+      } else if (name == "joint") {
+        if (++joints > kMaxUrdfJoints) {
+          fail(child, "<robot>", "more than " + std::to_string(kMaxUrdfJoints) + " joints");
+        }
+      }
+    }
+  }
+
   UrdfDocumentFacts check(const std::string& text) const {
+    if (text.size() > kMaxUrdfBytes) {
+      throw InputError(source_ + ": " + std::to_string(text.size()) + " bytes, more than " +
+                       std::to_string(kMaxUrdfBytes) + " (the URDF size limit)");
+    }
     tinyxml2::XMLDocument document;
     if (document.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS) {
       throw InputError(source_ + ":" + std::to_string(document.ErrorLineNum()) +
@@ -107,6 +152,7 @@ class UrdfChecker {
     if (const char* name = robot->Attribute("name"); name == nullptr || *name == '\0') {
       fail(robot, "<robot>", "has no name attribute");
     }
+    check_sizes(robot);
 
     std::set<std::string> links;
     for (const XMLElement* link = robot->FirstChildElement("link"); link != nullptr;
@@ -123,6 +169,7 @@ class UrdfChecker {
     if (links.empty()) fail(robot, "<robot>", "has no <link>");
 
     UrdfDocumentFacts facts;
+    std::set<std::string> joint_names;
     std::map<std::string, std::string> parent_of;  // child link -> parent link
     std::map<std::string, const XMLElement*> mimics;  // joint -> its <mimic>
     std::set<std::string> fixed_joints;
@@ -131,9 +178,7 @@ class UrdfChecker {
       const char* name = joint->Attribute("name");
       if (name == nullptr || *name == '\0') fail(joint, "<joint>", "has no name");
       const std::string what = "joint '" + std::string(name) + "'";
-      for (const std::string& seen : facts.joint_names_in_document_order) {
-        if (seen == name) fail(joint, what, "is defined twice");
-      }
+      if (!joint_names.insert(name).second) fail(joint, what, "is defined twice");
       facts.joint_names_in_document_order.emplace_back(name);
 
       const char* type_text = joint->Attribute("type");
@@ -202,8 +247,7 @@ class UrdfChecker {
       const std::string what = "joint '" + joint + "' <mimic>";
       const char* leader = mimic->Attribute("joint");
       if (leader == nullptr || *leader == '\0') fail(mimic, what, "has no joint attribute");
-      bool known = false;
-      for (const std::string& name : facts.joint_names_in_document_order) known |= name == leader;
+      const bool known = joint_names.contains(leader);
       if (!known) fail(mimic, what, "leader joint '" + std::string(leader) + "' does not exist");
       if (leader == joint) fail(mimic, what, "a joint cannot mimic itself");
       if (fixed_joints.contains(joint) || fixed_joints.contains(leader)) {
