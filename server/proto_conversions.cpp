@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 #include "common/error.hpp"
@@ -17,24 +18,53 @@ constexpr double kUnitQuaternionTolerance = 1e-3;
 std::string describe(double value) {
   if (std::isnan(value)) return "NaN";
   if (std::isinf(value)) return value > 0 ? "+inf" : "-inf";
-  return std::to_string(value);
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.6g", value);
+  return buffer;
 }
 
 void require_finite(double value, const std::string& field) {
   require(std::isfinite(value), field + ": must be finite, got " + describe(value));
 }
 
-Eigen::Vector3d to_vector(const v1::Vector3& v, const std::string& field) {
-  require_finite(v.x(), field + ".x");
-  require_finite(v.y(), field + ".y");
-  require_finite(v.z(), field + ".z");
-  return {v.x(), v.y(), v.z()};
+// Finite and within [lo, hi]; the message names both the field and the range.
+double in_range(double value, double lo, double hi, const std::string& field, const char* unit) {
+  require_finite(value, field);
+  require(value >= lo && value <= hi, field + ": must be in [" + describe(lo) + ", " +
+                                          describe(hi) + "]" + unit + ", got " + describe(value));
+  return value;
 }
 
-Eigen::Vector3d to_positive_vector(const v1::Vector3& v, const std::string& field) {
-  const Eigen::Vector3d result = to_vector(v, field);
-  require((result.array() > 0.0).all(), field + ": every component must be > 0");
-  return result;
+// Finite, > 0 and at most `hi`.
+double positive_at_most(double value, double hi, const std::string& field, const char* unit) {
+  require_finite(value, field);
+  require(value > 0.0 && value <= hi, field + ": must be > 0 and at most " + describe(hi) + unit +
+                                          ", got " + describe(value));
+  return value;
+}
+
+Eigen::Vector3d to_position(const v1::Vector3& v, const std::string& field) {
+  return {in_range(v.x(), -kMaxPosition, kMaxPosition, field + ".x", " m"),
+          in_range(v.y(), -kMaxPosition, kMaxPosition, field + ".y", " m"),
+          in_range(v.z(), -kMaxPosition, kMaxPosition, field + ".z", " m")};
+}
+
+Eigen::Vector3d to_dimensions(const v1::Vector3& v, const std::string& field) {
+  return {in_range(v.x(), kMinDimension, kMaxDimension, field + ".x", " m"),
+          in_range(v.y(), kMinDimension, kMaxDimension, field + ".y", " m"),
+          in_range(v.z(), kMinDimension, kMaxDimension, field + ".z", " m")};
+}
+
+double to_dimension(double value, const std::string& field) {
+  return in_range(value, kMinDimension, kMaxDimension, field, " m");
+}
+
+// A configuration coordinate (m or rad) of candidate q or a named joint.
+void require_coordinate(double value, const std::string& field) {
+  require_finite(value, field);
+  require(std::abs(value) <= kMaxCoordinate,
+          field + ": must be within ±" + describe(kMaxCoordinate) + " (m or rad), got " +
+              describe(value));
 }
 
 void fill_vector(const Eigen::Vector3d& v, v1::Vector3* out) {
@@ -44,10 +74,12 @@ void fill_vector(const Eigen::Vector3d& v, v1::Vector3* out) {
 }
 
 Eigen::Quaterniond to_quaternion(const v1::Quaternion& q, const std::string& field) {
-  require_finite(q.w(), field + ".w");
-  require_finite(q.x(), field + ".x");
-  require_finite(q.y(), field + ".y");
-  require_finite(q.z(), field + ".z");
+  // Components far outside [-1, 1] are named here; the norm check below refuses the rest.
+  constexpr double kComponentBound = 2.0;
+  in_range(q.w(), -kComponentBound, kComponentBound, field + ".w", "");
+  in_range(q.x(), -kComponentBound, kComponentBound, field + ".x", "");
+  in_range(q.y(), -kComponentBound, kComponentBound, field + ".y", "");
+  in_range(q.z(), -kComponentBound, kComponentBound, field + ".z", "");
   Eigen::Quaterniond result(q.w(), q.x(), q.y(), q.z());
   const double norm = result.norm();
   require(std::abs(norm - 1.0) <= kUnitQuaternionTolerance,
@@ -56,13 +88,11 @@ Eigen::Quaterniond to_quaternion(const v1::Quaternion& q, const std::string& fie
   return result;
 }
 
-double positive(double value, const std::string& field) {
-  require(std::isfinite(value) && value > 0.0,
-          field + ": must be finite and > 0, got " + describe(value));
-  return value;
-}
-
 }  // namespace
+
+double to_duration_seconds(double value, const std::string& field) {
+  return positive_at_most(value, kMaxDurationSeconds, field, " s");
+}
 
 Eigen::Isometry3d to_isometry(const v1::Pose& pose, const std::string& field) {
   const BasePose base = to_base_pose(pose, field);
@@ -74,7 +104,7 @@ Eigen::Isometry3d to_isometry(const v1::Pose& pose, const std::string& field) {
 
 BasePose to_base_pose(const v1::Pose& pose, const std::string& field) {
   BasePose base;
-  base.p_WB = to_vector(pose.position(), field + ".position");
+  base.p_WB = to_position(pose.position(), field + ".position");
   if (pose.has_orientation()) base.q_WB = to_quaternion(pose.orientation(), field + ".orientation");
   return base;
 }
@@ -113,7 +143,8 @@ RefineSettings to_refine_settings(const v1::RefineOptions& options, const std::s
                        std::to_string(options.hessian_method()));
   }
   if (options.has_friction_coefficient()) {
-    s.friction_coefficient = positive(options.friction_coefficient(), field + ".friction_coefficient");
+    s.friction_coefficient =
+        positive_at_most(options.friction_coefficient(), 10.0, field + ".friction_coefficient", "");
   }
   if (options.has_pyramid_sides()) {
     require(options.pyramid_sides() >= 3 && options.pyramid_sides() <= 64,
@@ -122,36 +153,42 @@ RefineSettings to_refine_settings(const v1::RefineOptions& options, const std::s
     s.pyramid_sides = static_cast<int>(options.pyramid_sides());
   }
   if (options.has_min_normalized_min_weight()) {
+    // The engine's range: l̄ in (0, 1] (m·l* ≤ 1; 0 or less would accept no force closure).
     const double l_bar = options.min_normalized_min_weight();
-    require(std::isfinite(l_bar) && l_bar < 1.0,
-            field + ".min_normalized_min_weight: must be finite and < 1 (m·l* ≤ 1), got " +
+    require(std::isfinite(l_bar) && l_bar > 0.0 && l_bar <= 1.0,
+            field + ".min_normalized_min_weight: must be in (0, 1] (m·l* ≤ 1), got " +
                 describe(l_bar));
     s.min_normalized_min_weight = l_bar;
   }
+  // The engine's ranges (refine_options.cpp): d_min below its activation distance of 3 cm,
+  // d_pen in [0, 1 cm].
   if (options.has_min_distance()) {
-    s.min_distance = options.min_distance();
-    require(std::isfinite(s.min_distance) && s.min_distance >= 0.0,
-            field + ".min_distance: must be finite and >= 0, got " + describe(s.min_distance));
+    s.min_distance = in_range(options.min_distance(), 0.0, kMaxMinDistance, field + ".min_distance", " m");
   }
   if (options.has_fingertip_penetration()) {
-    s.fingertip_penetration = options.fingertip_penetration();
-    require(std::isfinite(s.fingertip_penetration) && s.fingertip_penetration >= 0.0,
-            field + ".fingertip_penetration: must be finite and >= 0, got " +
-                describe(s.fingertip_penetration));
+    s.fingertip_penetration =
+        in_range(options.fingertip_penetration(), 0.0, 0.01, field + ".fingertip_penetration", " m");
   }
   const v1::Tolerances& t = options.tolerances();
   const std::string tf = field + ".tolerances";
-  if (t.has_joint_limits()) s.tolerances.joint_limits = positive(t.joint_limits(), tf + ".joint_limits");
-  if (t.has_surface()) s.tolerances.surface = positive(t.surface(), tf + ".surface");
-  if (t.has_collision()) s.tolerances.collision = positive(t.collision(), tf + ".collision");
-  if (t.has_min_weight()) s.tolerances.min_weight = positive(t.min_weight(), tf + ".min_weight");
-  if (t.has_coupling()) s.tolerances.coupling = positive(t.coupling(), tf + ".coupling");
-  if (t.has_force_closure()) {
-    s.tolerances.force_closure = positive(t.force_closure(), tf + ".force_closure");
+  // Tolerances beyond these would call anything feasible; they stay far from overflow too.
+  if (t.has_joint_limits()) {
+    s.tolerances.joint_limits = positive_at_most(t.joint_limits(), 1.0, tf + ".joint_limits", " rad or m");
   }
-  if (t.has_edge_margin()) s.tolerances.edge_margin = positive(t.edge_margin(), tf + ".edge_margin");
-  if (options.has_xtol_rel()) s.xtol_rel = positive(options.xtol_rel(), field + ".xtol_rel");
-  if (options.has_xtol_abs()) s.xtol_abs = positive(options.xtol_abs(), field + ".xtol_abs");
+  if (t.has_surface()) s.tolerances.surface = positive_at_most(t.surface(), 0.1, tf + ".surface", " m");
+  if (t.has_collision()) {
+    s.tolerances.collision = positive_at_most(t.collision(), 0.1, tf + ".collision", " m");
+  }
+  if (t.has_min_weight()) s.tolerances.min_weight = positive_at_most(t.min_weight(), 1.0, tf + ".min_weight", "");
+  if (t.has_coupling()) s.tolerances.coupling = positive_at_most(t.coupling(), 1.0, tf + ".coupling", " rad or m");
+  if (t.has_force_closure()) {
+    s.tolerances.force_closure = positive_at_most(t.force_closure(), 1e3, tf + ".force_closure", "");
+  }
+  if (t.has_edge_margin()) {
+    s.tolerances.edge_margin = positive_at_most(t.edge_margin(), 0.02, tf + ".edge_margin", " m");
+  }
+  if (options.has_xtol_rel()) s.xtol_rel = positive_at_most(options.xtol_rel(), 1.0, field + ".xtol_rel", "");
+  if (options.has_xtol_abs()) s.xtol_abs = positive_at_most(options.xtol_abs(), 1.0, field + ".xtol_abs", "");
   if (options.has_max_evaluations()) {
     require(options.max_evaluations() >= 1 && options.max_evaluations() <= 1'000'000,
             field + ".max_evaluations: must be in [1, 1000000], got " +
@@ -159,19 +196,17 @@ RefineSettings to_refine_settings(const v1::RefineOptions& options, const std::s
     s.max_evaluations = static_cast<int>(options.max_evaluations());
   }
   if (options.has_solve_time_limit()) {
-    s.solve_time_limit_s = positive(options.solve_time_limit(), field + ".solve_time_limit");
+    s.solve_time_limit_s = to_duration_seconds(options.solve_time_limit(), field + ".solve_time_limit");
   }
   if (options.has_trial_time_limit()) {
-    s.trial_time_limit_s = positive(options.trial_time_limit(), field + ".trial_time_limit");
+    s.trial_time_limit_s = to_duration_seconds(options.trial_time_limit(), field + ".trial_time_limit");
   }
   if (options.has_max_solves_per_trial()) {
     s.max_solves_per_trial = static_cast<int>(std::min<std::uint32_t>(
         options.max_solves_per_trial(), 1'000'000));
   }
   if (options.has_edge_margin()) {
-    s.edge_margin = options.edge_margin();
-    require(std::isfinite(s.edge_margin) && s.edge_margin >= 0.0 && s.edge_margin <= 0.02,
-            field + ".edge_margin: must be finite and in [0, 0.02] m, got " + describe(s.edge_margin));
+    s.edge_margin = in_range(options.edge_margin(), 0.0, 0.02, field + ".edge_margin", " m");
   }
   s.table = options.table();
   s.seed = options.seed();
@@ -190,9 +225,8 @@ Configuration to_configuration(const RobotModel& robot, const v1::Candidate& can
                                        " values (robot '" + robot.name() + "'), got " +
                                        std::to_string(values.size()));
       for (int i = 0; i < nq; ++i) {
-        require(std::isfinite(values[i]), field + ".q[" + std::to_string(i) + "] (" +
-                                              robot.coordinate_names()[static_cast<size_t>(i)] +
-                                              "): must be finite, got " + describe(values[i]));
+        require_coordinate(values[i], field + ".q[" + std::to_string(i) + "] (" +
+                                          robot.coordinate_names()[static_cast<size_t>(i)] + ")");
       }
       return configuration_from_absolute_q(robot, Eigen::Map<const Eigen::VectorXd>(values.data(), nq));
     }
@@ -219,9 +253,7 @@ Configuration to_configuration(const RobotModel& robot, const v1::Candidate& can
         }
         require(seen.insert(joint.name()).second,
                 jf + ".name: joint '" + joint.name() + "' is given more than once");
-        require(std::isfinite(joint.position()), jf + ".position ('" + joint.name() +
-                                                     "'): must be finite, got " +
-                                                     describe(joint.position()));
+        require_coordinate(joint.position(), jf + ".position ('" + joint.name() + "')");
         configuration.joint_positions[coordinate - nb] = joint.position();
       }
       return configuration;
@@ -257,7 +289,7 @@ ObjectSource to_object_source(const v1::RegisterObjectRequest& request) {
       MeshObjectSource source;
       source.bytes = mesh.data();
       source.format = mesh.format();
-      if (mesh.has_scale()) source.scale = positive(mesh.scale(), "mesh.scale");
+      if (mesh.has_scale()) source.scale = in_range(mesh.scale(), kMinMeshScale, kMaxMeshScale, "mesh.scale", "");
       require(request.convex_pieces_size() <= 1024,
               "convex_pieces: at most 1024, got " + std::to_string(request.convex_pieces_size()));
       for (int i = 0; i < request.convex_pieces_size(); ++i) {
@@ -267,7 +299,9 @@ ObjectSource to_object_source(const v1::RegisterObjectRequest& request) {
         MeshFileSource& out = source.convex_pieces.emplace_back();
         out.bytes = piece.data();
         out.format = piece.format();
-        if (piece.has_scale()) out.scale = positive(piece.scale(), field + ".scale");
+        if (piece.has_scale()) {
+          out.scale = in_range(piece.scale(), kMinMeshScale, kMaxMeshScale, field + ".scale", "");
+        }
       }
       return source;
     }
@@ -278,18 +312,18 @@ ObjectSource to_object_source(const v1::RegisterObjectRequest& request) {
       try {
         switch (p.shape_case()) {
           case v1::Primitive::kSphere:
-            return Primitive::sphere(positive(p.sphere().radius(), "primitive.sphere.radius"));
+            return Primitive::sphere(to_dimension(p.sphere().radius(), "primitive.sphere.radius"));
           case v1::Primitive::kBox:
-            return Primitive::box(to_positive_vector(p.box().size(), "primitive.box.size"));
+            return Primitive::box(to_dimensions(p.box().size(), "primitive.box.size"));
           case v1::Primitive::kCylinder:
-            return Primitive::cylinder(positive(p.cylinder().radius(), "primitive.cylinder.radius"),
-                                       positive(p.cylinder().length(), "primitive.cylinder.length"));
+            return Primitive::cylinder(to_dimension(p.cylinder().radius(), "primitive.cylinder.radius"),
+                                       to_dimension(p.cylinder().length(), "primitive.cylinder.length"));
           case v1::Primitive::kCapsule:
-            return Primitive::capsule(positive(p.capsule().radius(), "primitive.capsule.radius"),
-                                      positive(p.capsule().length(), "primitive.capsule.length"));
+            return Primitive::capsule(to_dimension(p.capsule().radius(), "primitive.capsule.radius"),
+                                      to_dimension(p.capsule().length(), "primitive.capsule.length"));
           case v1::Primitive::kEllipsoid:
             return Primitive::ellipsoid(
-                to_positive_vector(p.ellipsoid().semi_axes(), "primitive.ellipsoid.semi_axes"));
+                to_dimensions(p.ellipsoid().semi_axes(), "primitive.ellipsoid.semi_axes"));
           case v1::Primitive::SHAPE_NOT_SET: break;
         }
       } catch (const InputError& error) {
