@@ -5,6 +5,7 @@
 #include <cmath>
 #include <exception>
 #include <mutex>
+#include <optional>
 #include <semaphore>
 #include <thread>
 #include <utility>
@@ -42,11 +43,44 @@ grpc::Status invalid_argument(const std::string& message) {
   return {grpc::StatusCode::INVALID_ARGUMENT, message};
 }
 
-// The request's deadline on the steady clock (max() when the client set none).
+// The request's deadline on the steady clock (max() when the client set none or one more than
+// a year away). Computed in double seconds and clamped before any conversion to a time point, so
+// that no deadline a client can send overflows the clock's representation.
 Clock::time_point steady_deadline(const grpc::ServerContext& context) {
-  const auto remaining = context.deadline() - std::chrono::system_clock::now();
-  if (remaining > std::chrono::hours(24 * 365)) return Clock::time_point::max();
-  return Clock::now() + std::chrono::duration_cast<Clock::duration>(remaining);
+  const double remaining_s =
+      std::chrono::duration<double>(context.deadline() - std::chrono::system_clock::now()).count();
+  if (!(remaining_s < 365.0 * 86400.0)) return Clock::time_point::max();
+  return Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                            std::chrono::duration<double>(std::max(remaining_s, 0.0)));
+}
+
+// Now plus `seconds` (already validated to at most kMaxDurationSeconds) on the steady clock.
+Clock::time_point steady_after(double seconds) {
+  return Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                            std::chrono::duration<double>(std::clamp(seconds, 0.0, kMaxDurationSeconds)));
+}
+
+// Records `status` as candidate `index`'s own error in its result (fault isolation: the other
+// candidates keep theirs).
+void set_candidate_error(v1::GraspResult* result, std::uint32_t index, const grpc::Status& status,
+                         const std::string& field) {
+  result->Clear();
+  result->set_candidate_index(index);
+  result->mutable_error()->set_code(static_cast<int>(status.error_code()));
+  result->mutable_error()->set_message(field + "[" + std::to_string(index) + "]: " +
+                                       status.error_message());
+}
+
+// Ids are "sha256:" and 64 hex digits, or a built-in's short name. Longer ones are refused
+// before they are echoed into a status message (trailers beyond gRPC's metadata limit would
+// reach the client as RESOURCE_EXHAUSTED instead of this answer) or a log line.
+constexpr std::size_t kMaxModelIdLength = 256;
+
+void require_model_id(const std::string& id, const char* field) {
+  require(!id.empty(), std::string(field) + ": must not be empty");
+  require(id.size() <= kMaxModelIdLength, std::string(field) + ": longer than " +
+                                              std::to_string(kMaxModelIdLength) + " characters (" +
+                                              std::to_string(id.size()) + ")");
 }
 
 grpc::Status resource_exhausted(std::size_t wanted, const WorkerPool& pool) {
@@ -105,6 +139,12 @@ grpc::Status GraspService::handle(const char* method, grpc::ServerContext* conte
   if (context->IsCancelled() && status.ok()) {
     status = grpc::Status(grpc::StatusCode::CANCELLED, "cancelled by the client or its deadline");
   }
+  // Messages echo client strings (names, paths); a status travels in trailers, which gRPC
+  // limits to a few KiB, so a longer one would reach the client as RESOURCE_EXHAUSTED.
+  if (constexpr std::size_t kMaxMessage = 2048; status.error_message().size() > kMaxMessage) {
+    status = grpc::Status(status.error_code(),
+                          status.error_message().substr(0, kMaxMessage) + "... (truncated)");
+  }
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   const char* code = status_code_name(status.error_code());
   ctx_.metrics->record_request(method, code, seconds);
@@ -126,11 +166,11 @@ GraspService::PreparedRequest GraspService::prepare(const std::string& robot_id,
                                                     grpc::ServerContext* context,
                                                     RequestLog& log) {
   (void)context;
+  require_model_id(robot_id, "robot_id");
+  require_model_id(object_id, "object_id");
   log.robot_id = robot_id;
   log.object_id = object_id;
   PreparedRequest prepared;
-  require(!robot_id.empty(), "robot_id: must not be empty");
-  require(!object_id.empty(), "object_id: must not be empty");
   auto robot = ctx_.registry->find_robot(robot_id);
   if (!robot) {
     throw RpcError({grpc::StatusCode::NOT_FOUND,
@@ -177,10 +217,9 @@ WorkerPool::Job GraspService::make_job(JobKind kind, std::shared_ptr<const Candi
       metrics->record_candidate(kind_name(static_cast<int>(kind)), outcome.wall_time_s);
     }
     outcome.result.set_candidate_index(job->index);
-    const bool failed = !outcome.status.ok();
-    // Push before stopping the others: their "skipped" outcomes then queue behind the cause.
+    // A failure is this candidate's outcome only: the others go on (fault isolation). The stop
+    // signal is for cancellation and deadlines.
     outcomes->push(std::move(outcome));
-    if (failed && kind != JobKind::kGenerateTrial) stop->request_stop();
   };
 }
 
@@ -214,6 +253,7 @@ grpc::Status GraspService::run_batch(
   results->Clear();
   results->Reserve(static_cast<int>(count));
   for (std::size_t i = 0; i < count; ++i) results->Add();
+  std::size_t skipped = 0;  // stopped by cancellation or the deadline: never answered as OK
   for (std::size_t received = 0; received < count;) {
     if (context->IsCancelled()) {
       stop->request_stop();  // queued jobs are skipped, running solvers see stop_requested()
@@ -230,14 +270,29 @@ grpc::Status GraspService::run_batch(
     ++received;
     const std::uint32_t index = outcome->result.candidate_index();
     if (!outcome->status.ok()) {
-      stop->request_stop();
-      return {outcome->status.error_code(), std::string(candidates_field) + "[" +
-                                                std::to_string(index) +
-                                                "]: " + outcome->status.error_message()};
+      // Skipped because the request is being cancelled or ran out of time: the checks above
+      // answer for the request on the next turn.
+      if (outcome->status.error_code() == grpc::StatusCode::CANCELLED && stop->stop_requested()) {
+        ++skipped;
+        continue;
+      }
+      if (outcome->status.error_code() == grpc::StatusCode::UNIMPLEMENTED) {
+        stop->request_stop();  // the server lacks what every candidate needs: the request's answer
+        return outcome->status;
+      }
+      set_candidate_error(results->Mutable(static_cast<int>(index)), index, outcome->status,
+                          candidates_field);
+      continue;
     }
     outcome->result.set_solve_time(outcome->result.solve_time() > 0.0 ? outcome->result.solve_time()
                                                                        : outcome->wall_time_s);
     results->Mutable(static_cast<int>(index))->Swap(&outcome->result);
+  }
+  if (skipped > 0) {
+    if (context->IsCancelled()) return {grpc::StatusCode::CANCELLED, "cancelled by the client or its deadline"};
+    return {grpc::StatusCode::DEADLINE_EXCEEDED,
+            "the deadline passed before every candidate was done (" +
+                std::to_string(count - skipped) + " of " + std::to_string(count) + ")"};
   }
   return grpc::Status::OK;
 }
@@ -247,7 +302,13 @@ grpc::Status GraspService::RegisterRobot(grpc::ServerContext* context,
                                          v1::RegisterRobotResponse* response) {
   return handle("RegisterRobot", context, [&](RequestLog& log) {
     const RobotSource source = to_robot_source(*request);
-    const Registration<CachedRobot> registration = ctx_.registry->register_robot(source);
+    std::optional<Registration<CachedRobot>> registered;
+    try {
+      registered = ctx_.registry->register_robot(source);
+    } catch (const CacheBudgetError& error) {
+      return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED, error.what());
+    }
+    const Registration<CachedRobot>& registration = *registered;
     log.robot_id = registration.entry.id;
     response->set_robot_id(registration.entry.id);
     response->set_already_registered(registration.already_registered);
@@ -261,7 +322,13 @@ grpc::Status GraspService::RegisterObject(grpc::ServerContext* context,
                                           v1::RegisterObjectResponse* response) {
   return handle("RegisterObject", context, [&](RequestLog& log) {
     const ObjectSource source = to_object_source(*request);
-    const Registration<CachedObject> registration = ctx_.registry->register_object(source);
+    std::optional<Registration<CachedObject>> registered;
+    try {
+      registered = ctx_.registry->register_object(source);
+    } catch (const CacheBudgetError& error) {
+      return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED, error.what());
+    }
+    const Registration<CachedObject>& registration = *registered;
     log.object_id = registration.entry.id;
     response->set_object_id(registration.entry.id);
     response->set_already_registered(registration.already_registered);
@@ -273,6 +340,7 @@ grpc::Status GraspService::RegisterObject(grpc::ServerContext* context,
 grpc::Status GraspService::GetRobot(grpc::ServerContext* context,
                                     const v1::GetRobotRequest* request, v1::RobotInfo* response) {
   return handle("GetRobot", context, [&](RequestLog& log) {
+    require_model_id(request->robot_id(), "robot_id");
     log.robot_id = request->robot_id();
     auto robot = ctx_.registry->find_robot(request->robot_id());
     if (!robot) {
@@ -288,6 +356,7 @@ grpc::Status GraspService::GetObject(grpc::ServerContext* context,
                                      const v1::GetObjectRequest* request,
                                      v1::ObjectInfo* response) {
   return handle("GetObject", context, [&](RequestLog& log) {
+    require_model_id(request->object_id(), "object_id");
     log.object_id = request->object_id();
     auto object = ctx_.registry->find_object(request->object_id());
     if (!object) {
@@ -378,8 +447,11 @@ grpc::Status GraspService::RefineStream(
     std::atomic<bool> reading_done{false};
     std::atomic<bool> write_failed{false};
 
-    // The writer: answers in completion order while this thread keeps reading.
-    std::thread writer([&] {
+    // The writer: answers in completion order while this thread keeps reading. Nothing may
+    // escape a thread function (std::terminate): a failure ends the stream as a failed write.
+    std::atomic<bool> writer_failed{false};
+    std::thread writer([&]() noexcept {
+     try {
       std::size_t written = 0;
       for (;;) {
         std::vector<v1::RefineStreamResponse> answers;
@@ -411,7 +483,24 @@ grpc::Status GraspService::RefineStream(
           if (reading_done) return;
         }
       }
+     } catch (...) {
+      writer_failed = true;
+      write_failed = true;
+      stop->request_stop();  // the reader sees write_failed at its next poll
+     }
     });
+    // Joins the writer however this scope is left (an exception past a joinable std::thread
+    // would terminate the process).
+    struct JoinWriter {
+      std::thread& thread;
+      std::atomic<bool>& done;
+      StopSignal& stop;
+      ~JoinWriter() {
+        if (std::uncaught_exceptions() > 0) stop.request_stop();
+        done = true;
+        if (thread.joinable()) thread.join();
+      }
+    } join_writer{writer, reading_done, *stop};
 
     std::size_t index = 0;
     while (!context->IsCancelled() && !write_failed) {
@@ -450,12 +539,18 @@ grpc::Status GraspService::RefineStream(
       } catch (const InputError& error) {
         direct.mutable_error()->set_code(static_cast<int>(grpc::StatusCode::INVALID_ARGUMENT));
         direct.mutable_error()->set_message(error.what());
+      } catch (const std::exception& error) {
+        direct.mutable_error()->set_code(static_cast<int>(grpc::StatusCode::INTERNAL));
+        direct.mutable_error()->set_message(std::string("candidate: internal error: ") + error.what());
       }
       std::lock_guard lock(direct_mutex);
       direct_answers.push_back(std::move(direct));
     }
     reading_done = true;
     writer.join();
+    if (writer_failed) {
+      return grpc::Status(grpc::StatusCode::INTERNAL, "the stream's writer failed");
+    }
     if (context->IsCancelled()) {
       return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled by the client or its deadline");
     }
@@ -474,20 +569,20 @@ grpc::Status GraspService::Generate(grpc::ServerContext* context,
                 request->options(), context, log);
     require(request->num_grasps() >= 1, "num_grasps: must be at least 1");
     double time_limit_s = 60.0;
-    if (request->has_time_limit()) {
-      time_limit_s = request->time_limit();
-      require(std::isfinite(time_limit_s) && time_limit_s > 0.0,
-              "time_limit: must be finite and > 0");
-    }
+    // Range-checked before it becomes a time point: 1e10 s in nanoseconds overflows the clock.
+    if (request->has_time_limit()) time_limit_s = to_duration_seconds(request->time_limit(), "time_limit");
     // Trials stop at the earlier of the client's deadline and the time limit.
-    const auto limit = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                          std::chrono::duration<double>(time_limit_s));
-    auto stop = std::make_shared<StopSignal>(std::min(limit, steady_deadline(*context)));
+    auto stop = std::make_shared<StopSignal>(std::min(steady_after(time_limit_s), steady_deadline(*context)));
     auto outcomes = std::make_shared<OutcomeQueue>();
     const std::size_t parallel = ctx_.pool->num_threads();
     std::uint32_t next_trial = 0;
     std::size_t in_flight = 0;
     std::uint32_t found = 0;
+    // A failed trial is dropped and the others go on; a run of failures with no success between
+    // them (the same fault in every trial) ends the request with the first failure's status.
+    std::optional<grpc::Status> first_failure;
+    std::size_t failures_in_a_row = 0;
+    const std::size_t max_failures_in_a_row = std::max<std::size_t>(8, 2 * parallel);
     auto submit_trials = [&] {
       while (in_flight < parallel && !stop->stop_requested()) {
         auto job = std::make_shared<CandidateJob>();
@@ -520,11 +615,20 @@ grpc::Status GraspService::Generate(grpc::ServerContext* context,
         continue;  // skipped after the limit
       }
       if (!outcome->status.ok()) {
-        stop->request_stop();
-        return grpc::Status(outcome->status.error_code(),
-                            "trial " + std::to_string(outcome->result.candidate_index()) + ": " +
-                                outcome->status.error_message());
+        const grpc::Status failure(outcome->status.error_code(),
+                                   "trial " + std::to_string(outcome->result.candidate_index()) +
+                                       ": " + outcome->status.error_message());
+        ctx_.logger->warn("request={} method=Generate {}", log.request_id, failure.error_message());
+        if (!first_failure) first_failure = failure;
+        if (failure.error_code() == grpc::StatusCode::UNIMPLEMENTED ||
+            ++failures_in_a_row >= max_failures_in_a_row) {
+          stop->request_stop();  // running trials hold their own references and wind down
+          return *first_failure;
+        }
+        submit_trials();
+        continue;
       }
+      failures_in_a_row = 0;
       if (outcome->result.feasible() && found < request->num_grasps()) {
         v1::GenerateResponse response;
         response.set_solves(outcome->solves);
@@ -541,6 +645,8 @@ grpc::Status GraspService::Generate(grpc::ServerContext* context,
     if (context->IsCancelled()) {
       return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled by the client or its deadline");
     }
+    // Never OK and empty because of a fault: with no grasp found, a trial's failure is the answer.
+    if (found == 0 && first_failure) return *first_failure;
     return grpc::Status::OK;  // num_grasps found, or the time limit passed (count the results)
   });
 }

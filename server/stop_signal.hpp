@@ -1,6 +1,7 @@
 #pragma once
 // StopSignal: how a request tells its queued and running per-candidate jobs to stop early —
-// set when the client cancels, the deadline passes, or another candidate of the batch failed.
+// set when the client cancels or the deadline passes (never because another candidate failed:
+// each candidate's failure is its own result).
 // Solvers poll stop_requested() between iterations; queued jobs check it before starting.
 
 #include <atomic>
