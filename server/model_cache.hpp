@@ -8,6 +8,7 @@
 // model stays alive for the requests still using it.
 
 #include <cstddef>
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <future>
@@ -113,6 +114,28 @@ class ModelCache {
     }
   }
 
+  /// Sets aside `bytes` of the budget for a model being built (a registration in flight),
+  /// evicting least recently used entries to make room. False (nothing reserved) when the
+  /// reservations already in flight leave no room for it. Pair with release().
+  bool reserve(std::size_t bytes) {
+    std::lock_guard lock(mutex_);
+    if (bytes > budget_bytes_ || reserved_bytes_ > budget_bytes_ - bytes) return false;
+    reserved_bytes_ += bytes;
+    evict_over_budget_locked();
+    return true;
+  }
+
+  void release(std::size_t bytes) {
+    std::lock_guard lock(mutex_);
+    reserved_bytes_ -= std::min(bytes, reserved_bytes_);
+  }
+
+  /// Bytes reserved by registrations in flight.
+  std::size_t reserved_bytes() const {
+    std::lock_guard lock(mutex_);
+    return reserved_bytes_;
+  }
+
   /// Inserts (or replaces) a pinned entry: never evicted, outside the budget.
   void insert_pinned(const std::string& id, Value value, std::size_t bytes) {
     std::lock_guard lock(mutex_);
@@ -186,9 +209,13 @@ class ModelCache {
     }
     ++stats_.entries;
     entries_.emplace(id, std::move(entry));
-    // The newest entry is evicted last; if it alone exceeds the budget it goes too (the caller
-    // still holds its value for the current request).
-    while (stats_.evictable_bytes > budget_bytes_ && !lru_.empty()) {
+    evict_over_budget_locked();
+  }
+
+  // The newest entry is evicted last; if it alone exceeds the budget it goes too (the caller
+  // still holds its value for the current request). Reservations of builds in flight count.
+  void evict_over_budget_locked() {
+    while (stats_.evictable_bytes + reserved_bytes_ > budget_bytes_ && !lru_.empty()) {
       erase_locked(entries_.find(lru_.back()));
       ++stats_.evictions;
     }
@@ -200,6 +227,7 @@ class ModelCache {
   std::list<std::string> lru_;  ///< unpinned ids, most recently used first
   std::vector<std::string> pinned_order_;
   std::unordered_map<std::string, std::shared_future<Value>> in_flight_;
+  std::size_t reserved_bytes_ = 0;
   Stats stats_;
 };
 

@@ -1,6 +1,7 @@
 #include "model_registry.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <map>
 
 #include "common/error.hpp"
@@ -84,6 +85,66 @@ std::size_t vector_bytes(const std::vector<T>& v) {
   return v.capacity() * sizeof(T);
 }
 
+std::string mebibytes(std::size_t bytes) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.1f MiB", static_cast<double>(bytes) / (1024.0 * 1024.0));
+  return text;
+}
+
+std::string budget_text(std::size_t budget) {
+  return "the server's model cache budget (--cache-mb: " + mebibytes(budget) + ")";
+}
+
+// What a registration holds while it builds, at least: its upload.
+std::size_t upload_bytes(const RobotSource& source) {
+  std::size_t bytes = source.urdf.size() + source.hand_spec.size();
+  for (const auto& [name, data] : source.meshes) bytes += name.size() + data.size();
+  return bytes;
+}
+
+std::size_t upload_bytes(const ObjectSource& source) {
+  const auto* mesh = std::get_if<MeshObjectSource>(&source);
+  if (mesh == nullptr) return sizeof(Primitive);
+  std::size_t bytes = mesh->bytes.size();
+  for (const MeshFileSource& piece : mesh->convex_pieces) bytes += piece.bytes.size();
+  return bytes;
+}
+
+// Holds a share of the cache budget while a model builds (registrations in flight count
+// against --cache-mb too).
+template <typename Cache>
+class BudgetReservation {
+ public:
+  BudgetReservation(Cache& cache, std::size_t bytes, const std::string& what) : cache_(cache), bytes_(bytes) {
+    if (bytes_ > cache_.budget_bytes()) {
+      throw CacheBudgetError(what + ": its upload alone (" + mebibytes(bytes_) + ") exceeds " +
+                             budget_text(cache_.budget_bytes()));
+    }
+    if (!cache_.reserve(bytes_)) {
+      throw CacheBudgetError(what + ": registrations in flight already hold " +
+                             mebibytes(cache_.reserved_bytes()) + " of " +
+                             budget_text(cache_.budget_bytes()) + "; retry later");
+    }
+  }
+  ~BudgetReservation() { cache_.release(bytes_); }
+  BudgetReservation(const BudgetReservation&) = delete;
+  BudgetReservation& operator=(const BudgetReservation&) = delete;
+
+ private:
+  Cache& cache_;
+  std::size_t bytes_;
+};
+
+// A built model must fit the budget by itself: one that does not would be evicted at once and
+// every later request would find nothing (NOT_FOUND), so it is refused instead.
+void require_fits(std::size_t model_bytes, std::size_t budget, const std::string& what) {
+  if (model_bytes > budget) {
+    throw CacheBudgetError(what + ": needs an estimated " + mebibytes(model_bytes) +
+                           ", more than " + budget_text(budget) +
+                           "; raise --cache-mb or register a smaller model");
+  }
+}
+
 }  // namespace
 
 std::string robot_content_id(const RobotSource& source) {
@@ -150,10 +211,12 @@ ModelRegistry::ModelRegistry(std::size_t budget_bytes) : cache_(budget_bytes) {}
 Registration<CachedRobot> ModelRegistry::register_robot(const RobotSource& source) {
   const std::string id = robot_content_id(source);
   auto lookup = cache_.get_or_build(robot_key(id), [&] {
+    const BudgetReservation reservation(cache_, upload_bytes(source), "robot");
     RobotModelPtr model = RobotModel::from_strings(source.urdf, source.hand_spec,
                                                    make_mesh_resolver(source), "urdf", "hand_spec");
     CachedRobot entry{id, model, false, estimate_memory_bytes(*model)};
     const std::size_t bytes = entry.memory_bytes;
+    require_fits(bytes, cache_.budget_bytes(), "robot");
     return decltype(cache_)::Built{std::move(entry), bytes};
   });
   return {std::get<CachedRobot>(lookup.value), !lookup.built_now};
@@ -162,6 +225,7 @@ Registration<CachedRobot> ModelRegistry::register_robot(const RobotSource& sourc
 Registration<CachedObject> ModelRegistry::register_object(const ObjectSource& source) {
   const std::string id = object_content_id(source);
   auto lookup = cache_.get_or_build(object_key(id), [&] {
+    const BudgetReservation reservation(cache_, upload_bytes(source), "object");
     CachedObject entry;
     entry.id = id;
     if (const auto* mesh = std::get_if<MeshObjectSource>(&source)) {
@@ -177,6 +241,7 @@ Registration<CachedObject> ModelRegistry::register_object(const ObjectSource& so
     }
     entry.memory_bytes = entry.model->memory_bytes() + convex_pieces_bytes(*entry.convex_pieces);
     const std::size_t bytes = entry.memory_bytes;
+    require_fits(bytes, cache_.budget_bytes(), "object");
     return decltype(cache_)::Built{std::move(entry), bytes};
   });
   return {std::get<CachedObject>(lookup.value), !lookup.built_now};

@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <variant>
@@ -23,6 +24,13 @@
 #include "robot/robot_model.hpp"
 
 namespace frogger::server {
+
+/// A model that cannot fit the cache budget (alone, or next to the registrations in flight).
+/// The service answers RESOURCE_EXHAUSTED with the message, which states the budget.
+class CacheBudgetError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// What RegisterRobot receives: URDF text, hand spec JSON text and the referenced mesh files.
 struct RobotSource {
@@ -90,9 +98,11 @@ class ModelRegistry {
   explicit ModelRegistry(std::size_t budget_bytes);
 
   /// Builds (or finds) the robot. Throws InputError (bad URDF, hand spec or missing mesh) with
-  /// the engine's message.
+  /// the engine's message, CacheBudgetError when the model is larger than the whole budget or
+  /// the registrations in flight leave no room for its upload.
   Registration<CachedRobot> register_robot(const RobotSource& source);
-  /// Builds (or finds) the object. Throws InputError (unreadable mesh, bad dimensions, ...).
+  /// Builds (or finds) the object. Throws InputError (unreadable mesh, bad dimensions, ...) or
+  /// CacheBudgetError as register_robot.
   Registration<CachedObject> register_object(const ObjectSource& source);
 
   /// The model with this id (content id or built-in name), or nothing (NOT_FOUND upstream).
