@@ -308,6 +308,9 @@ void Client::refine_stream(const v1::RefineSetup& setup, const std::vector<v1::C
                            std::size_t max_in_flight, const StreamCallback& on_answer) {
   if (max_in_flight == 0) max_in_flight = 1;
   std::size_t answered = 0;
+  // An exception from on_answer is the caller's: the stream is cancelled and wound down (no
+  // thread may be left joinable, no exception may cross a thread), then it is rethrown.
+  std::exception_ptr callback_error;
   auto run = [&]() -> grpc::Status {
     auto context = make_context();
     auto stream = stub_->RefineStream(context.get());
@@ -318,13 +321,17 @@ void Client::refine_stream(const v1::RefineSetup& setup, const std::vector<v1::C
     // frees a slot per answer.
     std::counting_semaphore<> slots(static_cast<std::ptrdiff_t>(max_in_flight));
     std::atomic<bool> stop_writing{false};
-    std::thread writer([&] {
-      v1::RefineStreamRequest message;
-      for (const v1::Candidate& candidate : candidates) {
-        slots.acquire();
-        if (stop_writing) break;
-        *message.mutable_candidate() = candidate;
-        if (!stream->Write(message)) break;
+    std::thread writer([&]() noexcept {
+      try {
+        v1::RefineStreamRequest message;
+        for (const v1::Candidate& candidate : candidates) {
+          slots.acquire();
+          if (stop_writing) break;
+          *message.mutable_candidate() = candidate;
+          if (!stream->Write(message)) break;
+        }
+      } catch (...) {
+        context->TryCancel();  // e.g. out of memory copying a candidate: end the call
       }
       stream->WritesDone();
     });
@@ -332,7 +339,13 @@ void Client::refine_stream(const v1::RefineSetup& setup, const std::vector<v1::C
     while (answered < candidates.size() && stream->Read(&answer)) {
       ++answered;
       slots.release();
-      on_answer(answer);
+      try {
+        on_answer(answer);
+      } catch (...) {
+        callback_error = std::current_exception();
+        context->TryCancel();
+        break;
+      }
     }
     stop_writing = true;
     slots.release(static_cast<std::ptrdiff_t>(candidates.size() + 1));
@@ -348,10 +361,12 @@ void Client::refine_stream(const v1::RefineSetup& setup, const std::vector<v1::C
     return status;
   };
   grpc::Status status = run();
+  if (callback_error) std::rethrow_exception(callback_error);
   // A fresh replica fails the setup before answering anything: register again and retry.
   if (status.error_code() == grpc::StatusCode::NOT_FOUND && answered == 0 &&
       reregister(setup.robot_id(), setup.object_id())) {
     status = run();
+    if (callback_error) std::rethrow_exception(callback_error);
   }
   throw_unless_ok("RefineStream", status);
 }

@@ -6,7 +6,7 @@ from typing import Dict, List, Optional, Sequence
 import numpy as np
 
 from ._proto import pb
-from .errors import FroggerError
+from .errors import FroggerError, status_code_from_number
 
 #: The constraint violations of a result, in the order of ConstraintViolations in the proto.
 VIOLATION_NAMES = ("joint_limits", "surface", "collision", "min_weight", "coupling",
@@ -67,7 +67,13 @@ class RefineResults:
 
 def results_from_messages(messages: Sequence["pb.GraspResult"], wall_time: float = 0.0,
                           rpcs: int = 0) -> RefineResults:
-    """Stacks GraspResult messages (already in candidate order) into arrays."""
+    """Stacks GraspResult messages (already in candidate order) into arrays.
+
+    Raises FroggerError when a candidate failed on the server (GraspResult.error: its fault is
+    isolated to it, the other results are real) rather than stacking an empty row."""
+    for message in messages:
+        if message.HasField("error"):
+            raise FroggerError(status_code_from_number(message.error.code), message.error.message)
     n = len(messages)
     nq = len(messages[0].q) if n else 0
     fingertips = len(messages[0].contacts) if n else 0

@@ -111,6 +111,8 @@ class Client {
   /// Streams `candidates` with at most `max_in_flight` unanswered at once and calls `on_answer`
   /// (on the calling thread) for each answer as it arrives (any order; see candidate_index).
   /// Returns when every candidate is answered; throws ClientError if the stream ends early.
+  /// An exception thrown by `on_answer` cancels the stream and propagates to the caller
+  /// unchanged (after the stream's threads are wound down).
   void refine_stream(const v1::RefineSetup& setup, const std::vector<v1::Candidate>& candidates,
                      std::size_t max_in_flight, const StreamCallback& on_answer);
 
