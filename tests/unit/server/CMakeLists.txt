@@ -34,7 +34,7 @@ frogger_add_test(test_server_infrastructure
   LABELS unit)
 
 frogger_add_test(test_grasp_service
-  SOURCES test_proto_conversions.cpp test_grasp_service.cpp
+  SOURCES test_proto_conversions.cpp test_grasp_service.cpp test_fault_isolation.cpp
   LIBS frogger_server_core frogger_test_health_check_proto
   LABELS unit)
 target_include_directories(test_grasp_service SYSTEM PRIVATE ${FROGGER_HTTPLIB_INCLUDE_DIR})
@@ -47,6 +47,16 @@ frogger_add_test(test_server_binary
 target_compile_definitions(test_server_binary PRIVATE
   FROGGER_SERVER_BINARY="$<TARGET_FILE:frogger-server>")
 add_dependencies(test_server_binary frogger-server)
+
+# A hostile client against the real frogger-server (issue 12): every case must leave the same
+# server answering health and a normal Refine.
+frogger_add_test(test_adversarial_server
+  SOURCES test_adversarial_server.cpp
+  LIBS frogger_proto frogger_test_health_check_proto
+  LABELS integration)
+target_compile_definitions(test_adversarial_server PRIVATE
+  FROGGER_SERVER_BINARY="$<TARGET_FILE:frogger-server>")
+add_dependencies(test_adversarial_server frogger-server)
 
 frogger_add_test(test_engine_solver
   SOURCES test_engine_solver.cpp
