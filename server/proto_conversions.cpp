@@ -266,6 +266,10 @@ Configuration to_configuration(const RobotModel& robot, const v1::Candidate& can
 RobotSource to_robot_source(const v1::RegisterRobotRequest& request) {
   require(!request.urdf().empty(), "urdf: must not be empty");
   require(!request.hand_spec().empty(), "hand_spec: must not be empty");
+  // More files than a URDF could reference (kMaxUrdfCollisions): refused before matching
+  // names, which is linear in the files per reference.
+  require(request.meshes_size() <= 1024,
+          "meshes: at most 1024 files, got " + std::to_string(request.meshes_size()));
   RobotSource source;
   source.urdf = request.urdf();
   source.hand_spec = request.hand_spec();
