@@ -52,7 +52,7 @@ add_dependencies(test_server_binary frogger-server)
 # server answering health and a normal Refine.
 frogger_add_test(test_adversarial_server
   SOURCES test_adversarial_server.cpp
-  LIBS frogger_proto frogger_test_health_check_proto
+  LIBS frogger_proto frogger_client frogger_test_health_check_proto
   LABELS integration)
 target_compile_definitions(test_adversarial_server PRIVATE
   FROGGER_SERVER_BINARY="$<TARGET_FILE:frogger-server>")

@@ -29,6 +29,7 @@
 
 #include <grpcpp/grpcpp.h>
 
+#include "frogger/client/client.hpp"
 #include "frogger/v1/frogger.grpc.pb.h"
 #include "health_check.grpc.pb.h"
 #include "server_process.hpp"
@@ -773,6 +774,30 @@ TEST_F(AdversarialServer, MessagesBeyondTheLimitAreRefusedAndTheServerGoesOn) {
   const grpc::Status status = stub_->RegisterObject(c.get(), request, &response);
   EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << describe(status);
   expect_alive("a 65 MiB message");
+}
+
+// The C++ client library: an exception from the user's refine_stream callback reaches the
+// caller unchanged (it used to unwind past a joinable std::thread: std::terminate).
+TEST_F(AdversarialServer, AClientCallbackThatThrowsPropagatesCleanly) {
+  struct CallbackFailure {};
+  frogger::ClientOptions options;
+  options.target = server_->target();
+  options.connect_timeout = std::chrono::milliseconds(10000);
+  frogger::Client client(options);
+  v1::RefineSetup setup;
+  setup.set_robot_id("allegro_rh");
+  setup.set_object_id("sphere");
+  *setup.mutable_options() = fast_options();
+  const std::vector<v1::Candidate> candidates(6, good_candidate());
+  int calls = 0;
+  EXPECT_THROW(client.refine_stream(setup, candidates, 2,
+                                    [&](const v1::RefineStreamResponse&) {
+                                      ++calls;
+                                      throw CallbackFailure{};
+                                    }),
+               CallbackFailure);
+  EXPECT_EQ(calls, 1);
+  expect_alive("a client callback that throws");
 }
 
 // Observation 5: a model larger than the whole budget is refused at registration.
