@@ -15,6 +15,10 @@ option(FROGGER_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF
 option(FROGGER_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FROGGER_BUILD_TESTS "Build the unit and integration tests" ON)
 option(FROGGER_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
+# libFuzzer harnesses (tests/fuzz), clang only: a build of its own (deploy/fuzz.sh uses
+# build/fuzz with the tests and benchmarks off), every target instrumented for coverage and
+# checked by ASan + UBSan; build the target frogger_fuzzers.
+option(FROGGER_BUILD_FUZZERS "Build the libFuzzer harnesses (clang; instruments every target)" OFF)
 
 # Warnings apply to our own targets only (third-party headers come in as SYSTEM includes).
 add_library(frogger_warnings INTERFACE)
@@ -24,6 +28,17 @@ target_compile_options(frogger_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
 
 if(FROGGER_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(FROGGER_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "FROGGER_BUILD_FUZZERS needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  # _GLIBCXX_ASSERTIONS: bounds-checked operator[] of the standard containers (header-only,
+  # ABI-compatible with the gcc-built libraries we link).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -D_GLIBCXX_ASSERTIONS)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -63,6 +78,10 @@ foreach(dir proto server)
   endif()
 endforeach()
 add_subdirectory(client)
+
+if(FROGGER_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(FROGGER_BUILD_TESTS)
   enable_testing()
