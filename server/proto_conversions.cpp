@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 #include "common/error.hpp"
@@ -24,10 +25,24 @@ void require_finite(double value, const std::string& field) {
   require(std::isfinite(value), field + ": must be finite, got " + describe(value));
 }
 
+// Coordinates (positions, rotation vectors, joint values, sizes) beyond this are refused: far
+// outside any scene, and their squares overflow: the rotation vector (1e200, 0, 0) has norm
+// +inf and a NaN axis (found by tests/fuzz/fuzz_requests.cpp).
+constexpr double kMaxCoordinate = 1e6;
+
+void require_coordinate(double value, const std::string& field) {
+  require_finite(value, field);
+  if (std::abs(value) > kMaxCoordinate) {
+    char text[32];
+    std::snprintf(text, sizeof(text), "%.6g", value);
+    throw InputError(field + ": must be within [-1e6, 1e6], got " + text);
+  }
+}
+
 Eigen::Vector3d to_vector(const v1::Vector3& v, const std::string& field) {
-  require_finite(v.x(), field + ".x");
-  require_finite(v.y(), field + ".y");
-  require_finite(v.z(), field + ".z");
+  require_coordinate(v.x(), field + ".x");
+  require_coordinate(v.y(), field + ".y");
+  require_coordinate(v.z(), field + ".z");
   return {v.x(), v.y(), v.z()};
 }
 
@@ -59,6 +74,14 @@ Eigen::Quaterniond to_quaternion(const v1::Quaternion& q, const std::string& fie
 double positive(double value, const std::string& field) {
   require(std::isfinite(value) && value > 0.0,
           field + ": must be finite and > 0, got " + describe(value));
+  return value;
+}
+
+// A primitive's radius or length (m): > 0 and at most kMaxCoordinate, so that its volume and
+// inertia stay finite.
+double dimension(double value, const std::string& field) {
+  positive(value, field);
+  require_coordinate(value, field);
   return value;
 }
 
@@ -190,9 +213,8 @@ Configuration to_configuration(const RobotModel& robot, const v1::Candidate& can
                                        " values (robot '" + robot.name() + "'), got " +
                                        std::to_string(values.size()));
       for (int i = 0; i < nq; ++i) {
-        require(std::isfinite(values[i]), field + ".q[" + std::to_string(i) + "] (" +
-                                              robot.coordinate_names()[static_cast<size_t>(i)] +
-                                              "): must be finite, got " + describe(values[i]));
+        require_coordinate(values[i], field + ".q[" + std::to_string(i) + "] (" +
+                                          robot.coordinate_names()[static_cast<size_t>(i)] + ")");
       }
       return configuration_from_absolute_q(robot, Eigen::Map<const Eigen::VectorXd>(values.data(), nq));
     }
@@ -219,9 +241,7 @@ Configuration to_configuration(const RobotModel& robot, const v1::Candidate& can
         }
         require(seen.insert(joint.name()).second,
                 jf + ".name: joint '" + joint.name() + "' is given more than once");
-        require(std::isfinite(joint.position()), jf + ".position ('" + joint.name() +
-                                                     "'): must be finite, got " +
-                                                     describe(joint.position()));
+        require_coordinate(joint.position(), jf + ".position ('" + joint.name() + "')");
         configuration.joint_positions[coordinate - nb] = joint.position();
       }
       return configuration;
@@ -278,15 +298,15 @@ ObjectSource to_object_source(const v1::RegisterObjectRequest& request) {
       try {
         switch (p.shape_case()) {
           case v1::Primitive::kSphere:
-            return Primitive::sphere(positive(p.sphere().radius(), "primitive.sphere.radius"));
+            return Primitive::sphere(dimension(p.sphere().radius(), "primitive.sphere.radius"));
           case v1::Primitive::kBox:
             return Primitive::box(to_positive_vector(p.box().size(), "primitive.box.size"));
           case v1::Primitive::kCylinder:
-            return Primitive::cylinder(positive(p.cylinder().radius(), "primitive.cylinder.radius"),
-                                       positive(p.cylinder().length(), "primitive.cylinder.length"));
+            return Primitive::cylinder(dimension(p.cylinder().radius(), "primitive.cylinder.radius"),
+                                       dimension(p.cylinder().length(), "primitive.cylinder.length"));
           case v1::Primitive::kCapsule:
-            return Primitive::capsule(positive(p.capsule().radius(), "primitive.capsule.radius"),
-                                      positive(p.capsule().length(), "primitive.capsule.length"));
+            return Primitive::capsule(dimension(p.capsule().radius(), "primitive.capsule.radius"),
+                                      dimension(p.capsule().length(), "primitive.capsule.length"));
           case v1::Primitive::kEllipsoid:
             return Primitive::ellipsoid(
                 to_positive_vector(p.ellipsoid().semi_axes(), "primitive.ellipsoid.semi_axes"));

@@ -62,6 +62,38 @@ TEST_F(ConversionsTest, BadJointVectorsNameTheField) {
             std::string::npos);
 }
 
+// Found by tests/fuzz/fuzz_requests.cpp: a finite but huge rotation coordinate made the
+// rotation vector's norm +inf and the base orientation NaN (issue 12, observation 3).
+TEST_F(ConversionsTest, HugeFiniteCoordinatesAreRefusedNotTurnedIntoNaN) {
+  v1::Candidate huge_rotation;
+  for (int i = 0; i < robot_->nq(); ++i) huge_rotation.mutable_q()->add_values(0.0);
+  huge_rotation.mutable_q()->set_values(3, 1e200);
+  std::string message = error_of([&] { to_configuration(*robot_, huge_rotation, "candidates[0]"); });
+  EXPECT_NE(message.find("candidates[0].q[3] (base_rx): must be within [-1e6, 1e6], got 1e+200"),
+            std::string::npos)
+      << message;
+
+  v1::Candidate huge_joint;
+  auto* named = huge_joint.mutable_named();
+  named->mutable_base_pose()->mutable_position()->set_x(-3e7);
+  message = error_of([&] { to_configuration(*robot_, huge_joint, "c"); });
+  EXPECT_NE(message.find("c.named.base_pose.position.x: must be within"), std::string::npos) << message;
+  named->mutable_base_pose()->mutable_position()->set_x(0.0);
+  auto* joint = named->add_joints();
+  joint->set_name(robot_->coordinate_names()[8]);
+  joint->set_position(1e300);
+  message = error_of([&] { to_configuration(*robot_, huge_joint, "c"); });
+  EXPECT_NE(message.find("c.named.joints[0].position"), std::string::npos) << message;
+
+  // The largest accepted rotation still gives a unit quaternion.
+  huge_rotation.mutable_q()->set_values(3, 1e6);
+  huge_rotation.mutable_q()->set_values(4, -1e6);
+  huge_rotation.mutable_q()->set_values(5, 1e6);
+  const Configuration configuration = to_configuration(*robot_, huge_rotation, "c");
+  EXPECT_TRUE(configuration.base.q_WB.coeffs().allFinite());
+  EXPECT_NEAR(configuration.base.q_WB.norm(), 1.0, 1e-12);
+}
+
 TEST_F(ConversionsTest, NamedJointsOverrideTheNominalConfiguration) {
   v1::Candidate candidate;
   auto* named = candidate.mutable_named();
@@ -146,6 +178,19 @@ TEST(ObjectSource, PrimitivesAndMeshesAreValidated) {
   request.mutable_mesh()->set_scale(0.0);
   EXPECT_NE(error_of([&] { to_object_source(request); }).find("mesh.scale"), std::string::npos);
   EXPECT_NE(error_of([&] { to_object_source(v1::RegisterObjectRequest()); }).find("source"),
+            std::string::npos);
+
+  // Sizes whose volume would overflow are refused by name.
+  v1::RegisterObjectRequest sphere;
+  sphere.mutable_primitive()->mutable_sphere()->set_radius(1e200);
+  EXPECT_NE(error_of([&] { to_object_source(sphere); }).find("primitive.sphere.radius: must be within"),
+            std::string::npos);
+  v1::RegisterObjectRequest box;
+  auto* size = box.mutable_primitive()->mutable_box()->mutable_size();
+  size->set_x(0.1);
+  size->set_y(1e300);
+  size->set_z(0.1);
+  EXPECT_NE(error_of([&] { to_object_source(box); }).find("primitive.box.size.y: must be within"),
             std::string::npos);
 }
 
