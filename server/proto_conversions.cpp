@@ -46,12 +46,6 @@ Eigen::Vector3d to_vector(const v1::Vector3& v, const std::string& field) {
   return {v.x(), v.y(), v.z()};
 }
 
-Eigen::Vector3d to_positive_vector(const v1::Vector3& v, const std::string& field) {
-  const Eigen::Vector3d result = to_vector(v, field);
-  require((result.array() > 0.0).all(), field + ": every component must be > 0");
-  return result;
-}
-
 void fill_vector(const Eigen::Vector3d& v, v1::Vector3* out) {
   out->set_x(v.x());
   out->set_y(v.y());
@@ -77,12 +71,24 @@ double positive(double value, const std::string& field) {
   return value;
 }
 
-// A primitive's radius or length (m): > 0 and at most kMaxCoordinate, so that its volume and
-// inertia stay finite.
+// A primitive's radius, length or side (m): within [kMinDimension, kMaxCoordinate], so that its
+// volume and inertia are finite and do not underflow to 0 (a sphere of radius 4e-265 had
+// volume 0: found by tests/fuzz/fuzz_requests.cpp).
+constexpr double kMinDimension = 1e-6;
+
 double dimension(double value, const std::string& field) {
   positive(value, field);
-  require_coordinate(value, field);
+  if (value < kMinDimension || value > kMaxCoordinate) {
+    char text[32];
+    std::snprintf(text, sizeof(text), "%.6g", value);
+    throw InputError(field + ": must be within [1e-6, 1e6] m, got " + text);
+  }
   return value;
+}
+
+Eigen::Vector3d to_dimensions(const v1::Vector3& v, const std::string& field) {
+  return {dimension(v.x(), field + ".x"), dimension(v.y(), field + ".y"),
+          dimension(v.z(), field + ".z")};
 }
 
 }  // namespace
@@ -300,7 +306,7 @@ ObjectSource to_object_source(const v1::RegisterObjectRequest& request) {
           case v1::Primitive::kSphere:
             return Primitive::sphere(dimension(p.sphere().radius(), "primitive.sphere.radius"));
           case v1::Primitive::kBox:
-            return Primitive::box(to_positive_vector(p.box().size(), "primitive.box.size"));
+            return Primitive::box(to_dimensions(p.box().size(), "primitive.box.size"));
           case v1::Primitive::kCylinder:
             return Primitive::cylinder(dimension(p.cylinder().radius(), "primitive.cylinder.radius"),
                                        dimension(p.cylinder().length(), "primitive.cylinder.length"));
@@ -309,7 +315,7 @@ ObjectSource to_object_source(const v1::RegisterObjectRequest& request) {
                                       dimension(p.capsule().length(), "primitive.capsule.length"));
           case v1::Primitive::kEllipsoid:
             return Primitive::ellipsoid(
-                to_positive_vector(p.ellipsoid().semi_axes(), "primitive.ellipsoid.semi_axes"));
+                to_dimensions(p.ellipsoid().semi_axes(), "primitive.ellipsoid.semi_axes"));
           case v1::Primitive::SHAPE_NOT_SET: break;
         }
       } catch (const InputError& error) {

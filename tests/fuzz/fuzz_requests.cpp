@@ -233,9 +233,13 @@ int convert(std::uint8_t selector, const std::uint8_t* data, std::size_t size) {
   }
 }
 
+// protobuf logs every string field with invalid UTF-8 it parses: noise, not a finding.
+void ignore_protobuf_log(google::protobuf::LogLevel, const char*, int, const std::string&) {}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  google::protobuf::SetLogHandler(&ignore_protobuf_log);
   (void)robots();  // load the built-in robots once, outside the timed iterations
   return 0;
 }

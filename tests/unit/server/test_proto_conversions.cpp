@@ -185,6 +185,10 @@ TEST(ObjectSource, PrimitivesAndMeshesAreValidated) {
   sphere.mutable_primitive()->mutable_sphere()->set_radius(1e200);
   EXPECT_NE(error_of([&] { to_object_source(sphere); }).find("primitive.sphere.radius: must be within"),
             std::string::npos);
+  sphere.mutable_primitive()->mutable_sphere()->set_radius(4.1061216275262597e-265);  // volume 0
+  EXPECT_NE(error_of([&] { to_object_source(sphere); })
+                .find("primitive.sphere.radius: must be within [1e-6, 1e6] m, got 4.10612e-265"),
+            std::string::npos);
   v1::RegisterObjectRequest box;
   auto* size = box.mutable_primitive()->mutable_box()->mutable_size();
   size->set_x(0.1);
