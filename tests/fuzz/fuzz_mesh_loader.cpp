@@ -8,9 +8,10 @@
 // object/mesh_loading.hpp, object/object_model.hpp and robot/convex_hull.hpp are called.
 //
 // An InputError is the expected answer to bad bytes. Any other exception, a crash, or a
-// result that breaks its invariants (checked below) is a finding. Run it in a throwaway
-// working directory: a loader that follows external references (glTF uri, OBJ mtllib) would
-// read the files it names.
+// result that breaks its invariants (checked below) is a finding, and so is opening a file:
+// canary files are planted where external references (glTF uri, OBJ mtllib) can point and
+// watched (file_canary.hpp). Run it in a throwaway working directory under /tmp, as
+// deploy/fuzz.sh does: a loader that follows references reads the files they name.
 
 #include <algorithm>
 #include <cmath>
@@ -20,6 +21,7 @@
 #include <string_view>
 
 #include "common/error.hpp"
+#include "file_canary.hpp"
 #include "fuzz_check.hpp"
 #include "object/mesh_loading.hpp"
 #include "object/object_model.hpp"
@@ -136,7 +138,17 @@ void check_hull(const frogger::ConvexHull& hull) {
   }
 }
 
+frogger::fuzz::FileCanary& canary() {
+  static frogger::fuzz::FileCanary instance;
+  return instance;
+}
+
 }  // namespace
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  frogger::fuzz::plant_mesh_canaries(canary());
+  return 0;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::string format;
@@ -170,5 +182,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     check_hull(hull);
   } catch (const InputError&) {
   }
+  canary().check();
   return 0;
 }

@@ -9,8 +9,8 @@
 // Input: URDF, then "\n@@@@\n" and the hand spec, then per uploaded mesh "\n@@@@\n",
 // its filename, "\n" and its bytes. A missing part is empty.
 //
-// InputError is the expected answer to bad bytes. Any other exception, a crash, or a model
-// that breaks its invariants (checked below) is a finding.
+// InputError is the expected answer to bad bytes. Any other exception, a crash, a model that
+// breaks its invariants (checked below) or an opened file (file_canary.hpp) is a finding.
 
 #include <cmath>
 #include <cstddef>
@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "common/error.hpp"
+#include "file_canary.hpp"
 #include "fuzz_check.hpp"
 #include "robot/hand_spec.hpp"
 #include "robot/kinematics.hpp"
@@ -200,7 +201,17 @@ void check_model(const frogger::RobotModel& model) {
   }
 }
 
+frogger::fuzz::FileCanary& canary() {
+  static frogger::fuzz::FileCanary instance;
+  return instance;
+}
+
 }  // namespace
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  frogger::fuzz::plant_mesh_canaries(canary());  // link meshes go through assimp too
+  return 0;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const RobotInput input = split_input(std::string_view(reinterpret_cast<const char*>(data), size));
@@ -227,5 +238,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     check_model(*model);
   } catch (const InputError&) {
   }
+  canary().check();
   return 0;
 }

@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Writes the seed corpus of the mesh_loader harness (tests/fuzz/corpus/mesh_loader): tiny
 meshes in every format the project reads, each file "<format>\\n<file bytes>" (see
-fuzz_mesh_loader.cpp). Some reference other files (OBJ mtllib, glTF buffer uris) on purpose:
-a hardened loader must refuse them without touching the file system.
+fuzz_mesh_loader.cpp). Some reference other files (OBJ mtllib, glTF buffer uris) on purpose,
+among them the canary files the harness watches: a hardened loader must refuse them without
+touching the file system.
 
     python3 tests/fuzz/make_mesh_seeds.py tests/fuzz/corpus/mesh_loader
 """
@@ -151,8 +152,12 @@ SEEDS = {
     "off_tetra": ("off", off()),
     "gltf_data_uri": ("gltf", gltf("data")),
     "gltf_external_uri": ("gltf", gltf("tetra.bin")),
-    "gltf_absolute_uri": ("gltf", gltf("/nonexistent/frogger-fuzz/tetra.bin")),
-    "gltf_parent_uri": ("gltf", gltf("../../nonexistent-frogger-fuzz.bin")),
+    # The harness plants tetra.bin canaries in the working directory and in
+    # /tmp/frogger-fuzz-canary (file_canary.hpp) and aborts when a loader opens one.
+    "gltf_absolute_uri": ("gltf", gltf("/tmp/frogger-fuzz-canary/tetra.bin")),
+    "gltf_file_uri": ("gltf", gltf("file:///tmp/frogger-fuzz-canary/tetra.bin")),
+    "gltf_parent_uri": ("gltf", gltf("../frogger-fuzz-canary/tetra.bin")),
+    "gltf_missing_uri": ("gltf", gltf("/nonexistent/frogger-fuzz/tetra.bin")),
     "glb_tetra": ("glb", glb()),
     "dae_tetra": ("dae", dae()),
 }
