@@ -23,3 +23,10 @@ if [ "${FROGGER_SKIP_SANITIZERS:-0}" != 1 ]; then
     LSAN_OPTIONS=suppressions=$PWD/deploy/lsan-third-party.supp \
     ctest --test-dir build/asan --output-on-failure -j "$jobs" -L unit --repeat until-pass:2
 fi
+
+# Fuzz stage (tests/fuzz, deploy/fuzz.sh): a clang build of the libFuzzer harnesses only, then
+# FROGGER_FUZZ_SECONDS (default 60) of fuzzing per harness; any finding fails the command.
+if [ "${FROGGER_SKIP_FUZZ:-0}" != 1 ]; then
+  echo "== fuzz stage (libFuzzer, ${FROGGER_FUZZ_SECONDS:-60} s per harness)"
+  FROGGER_FUZZ_SKIP_DEPS=1 ./deploy/fuzz.sh
+fi
