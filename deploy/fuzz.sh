@@ -33,7 +33,10 @@ cmake --build "$build" -j "$(nproc)" --target frogger_fuzzers
 
 export ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-export LSAN_OPTIONS=suppressions=$root/deploy/lsan-third-party.supp
+# LeakSanitizer: the third-party suppressions of the sanitizer stage plus assimp's leaks on its
+# own error paths (tests/unit/object/lsan_assimp.supp); LSan takes one file.
+cat "$root/deploy/lsan-third-party.supp" "$root/tests/unit/object/lsan_assimp.supp" >"$build/lsan.supp"
+export LSAN_OPTIONS=suppressions=$build/lsan.supp
 
 # Per harness: -max_len (bytes), -timeout (s per input), -rss_limit_mb.
 declare -A max_len=([mesh_loader]=8192 [robot_model]=32768 [requests]=4096)

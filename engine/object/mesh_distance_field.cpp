@@ -184,8 +184,13 @@ void MeshDistanceField::smooth_hessian(const Closest& closest, SdfResult& result
   Eigen::Matrix<double, 3, 2> edges;
   edges.col(0) = v1 - v0;
   edges.col(1) = v2 - v0;
-  const Eigen::Matrix<double, 2, 3> d_weights_dc =
-      (edges.transpose() * edges).inverse() * edges.transpose();
+  const Eigen::Matrix2d gram = edges.transpose() * edges;
+  // A sliver that survived cleaning (edges of 1e14 and 1e-17 m in one triangle) has a Gram
+  // matrix too ill-conditioned to invert: its inverse is inf/NaN. Keep the exact gradient's
+  // zero Hessian there, as for cancelling normals (found by tests/fuzz/fuzz_mesh_loader.cpp).
+  const double gram_det = gram.determinant();
+  if (!(gram_det > 1e-12 * gram.trace() * gram.trace())) return;
+  const Eigen::Matrix<double, 2, 3> d_weights_dc = gram.inverse() * edges.transpose();
   const Matrix3d d_blended_dc =
       (n1 - n0) * d_weights_dc.row(0) + (n2 - n0) * d_weights_dc.row(1);
 

@@ -106,9 +106,10 @@ void check_object(const frogger::ObjectModel& model) {
   FUZZ_CHECK(result.closest_point.allFinite() && result.gradient.allFinite(),
              "query outputs finite");
   model.query(0.5 * (box.lower + box.upper), options, result);
-  FUZZ_CHECK(std::isfinite(result.distance) && result.closest_point.allFinite() &&
-                 result.gradient.allFinite() && result.hessian.allFinite(),
-             "query at the AABB centre finite");
+  FUZZ_CHECK(std::isfinite(result.distance), "distance at the AABB centre finite");
+  FUZZ_CHECK(result.closest_point.allFinite(), "closest point to the AABB centre finite");
+  FUZZ_CHECK(result.gradient.allFinite(), "gradient at the AABB centre finite");
+  FUZZ_CHECK(result.hessian.allFinite(), "Hessian at the AABB centre finite");
 }
 
 void check_hull(const frogger::ConvexHull& hull) {

@@ -321,4 +321,34 @@ TEST(MeshSdf, MeshWithHolesLoadsWithWarningAndSensibleSign) {
 }
 
 }  // namespace
+// Found by tests/fuzz/fuzz_mesh_loader.cpp: a binary STL whose triangles mix edges of 1e14 m
+// and 1e-17 m. A sliver survives cleaning and its barycentric Gram matrix cannot be inverted;
+// the smooth Hessian at the bounding box centre was inf/NaN. It must stay finite.
+TEST(MeshSdf, SmoothHessianStaysFiniteOnSliverTriangles) {
+  const double corners[4][9] = {
+      {0.0, 0.0, 1.807675018979014e-43, -151732604633088.0, 6.713200553040901e-41, 0.0,
+       2.3314581873174617e-17, 2.620428128287408e-43, 0.0},
+      {-3.76158192263132e-37, 5.629873525852957e-39, 0.0, 0.0, 0.0, 2.3314581873174617e-17,
+       2.620428128287408e-43, 1.5407439555097887e-33, 0.0},
+      {0.0, 0.0, -134217728.0, 5.629516194744554e-39, 2.3314581873174617e-17,
+       2.620428128287408e-43, 0.0, 0.0, 0.0},
+      {5.62951479344609e-39, -134217728.0, 9.486605632081721e-39, 0.0, 2.3314581873174617e-17,
+       2.3314679480486898e-17, 2.3314679480486898e-17, 107375064.0, 0.049804914742708206}};
+  TriangleMesh soup;
+  for (const auto& triangle : corners) {
+    const int first = static_cast<int>(soup.vertices.size());
+    for (int k = 0; k < 3; ++k) {
+      soup.vertices.emplace_back(triangle[3 * k], triangle[3 * k + 1], triangle[3 * k + 2]);
+    }
+    soup.faces.emplace_back(first, first + 1, first + 2);
+  }
+  const auto model = ObjectModel::from_mesh(soup, "slivers");
+  const AxisAlignedBox& box = model->bounding_box();
+  SdfResult result;
+  model->query(0.5 * (box.lower + box.upper), SdfQueryOptions{}, result);
+  EXPECT_TRUE(std::isfinite(result.distance));
+  EXPECT_TRUE(result.gradient.allFinite());
+  EXPECT_TRUE(result.hessian.allFinite()) << result.hessian;
+}
+
 }  // namespace frogger
