@@ -48,6 +48,12 @@ rss_limit_mb=2048
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
 
+# The sum (or max) of a libFuzzer final statistic over a log (one per process); 0 when absent.
+fuzz_stat() {
+  { grep -hoE "stat::$2: *[0-9]+" "$1" || true; } |
+    awk -v mode="$3" '{v = $NF; s += v; if (v > m) m = v} END {print (mode == "max" ? m : s) + 0}'
+}
+
 failed=()
 summary=()
 for h in "${harnesses[@]}"; do
@@ -80,10 +86,10 @@ for h in "${harnesses[@]}"; do
   (cd "$scratch" && "$bin" "${common[@]}" "${dict[@]}" "${parallel[@]}" -max_total_time="$seconds" \
       -print_final_stats=1 "$corpus" "$root/tests/fuzz/corpus/$h") >"$log" 2>&1 || status=$?
   if [ "$fuzz_jobs" -gt 1 ]; then cat "$scratch"/fuzz-*.log >>"$log" 2>/dev/null || true; fi
-  runs=$(grep -ho 'stat::number_of_executed_units: [0-9]*' "$log" | awk '{s += $2} END {print s + 0}')
-  peak=$(grep -ho 'stat::peak_rss_mb: [0-9]*' "$log" | awk '{if ($2 > m) m = $2} END {print m + 0}')
-  entries=$(find "$corpus" -type f | wc -l)
-  line="$h: $runs executions in ${seconds} s, peak RSS ${peak} MB, $entries new corpus inputs, exit $status"
+  runs=$(fuzz_stat "$log" number_of_executed_units sum)
+  peak=$(fuzz_stat "$log" peak_rss_mb max)
+  added=$(fuzz_stat "$log" new_units_added sum)
+  line="$h: $runs executions in ${seconds} s, peak RSS ${peak} MB, $added new inputs, exit $status"
   summary+=("$line")
   echo "$line"
   if [ "$status" -ne 0 ]; then
