@@ -10,7 +10,9 @@ jobs=$(nproc)
 echo "== optimized build (RelWithDebInfo, -Werror)"
 cmake -S . -B build/test -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFROGGER_WERROR=ON
 cmake --build build/test -j "$jobs"
-ctest --test-dir build/test --output-on-failure -j "$jobs"
+ctest --test-dir build/test --output-on-failure -j "$jobs" | tee build/test/ctest-output.txt
+# Fails on any skip without a documented reason (tests/check_skips.py).
+python3 tests/check_skips.py build/test/ctest-output.txt build/test/Testing/Temporary/LastTest.log
 
 if [ "${FROGGER_SKIP_SANITIZERS:-0}" != 1 ]; then
   echo "== sanitizer build (ASan + UBSan, unit tests)"
@@ -21,5 +23,6 @@ if [ "${FROGGER_SKIP_SANITIZERS:-0}" != 1 ]; then
   # a loaded 2-core machine can miss the wall-clock bounds a few server tests assert.
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
     LSAN_OPTIONS=suppressions=$PWD/deploy/lsan-third-party.supp \
-    ctest --test-dir build/asan --output-on-failure -j "$jobs" -L unit --repeat until-pass:2
+    ctest --test-dir build/asan --output-on-failure -j "$jobs" -L unit --repeat until-pass:2 | tee build/asan/ctest-output.txt
+  python3 tests/check_skips.py build/asan/ctest-output.txt build/asan/Testing/Temporary/LastTest.log
 fi

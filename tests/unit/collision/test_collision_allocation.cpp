@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "documented_skip.hpp"
+
 #include "collision/collision_evaluator.hpp"
 #include "collision/collision_scene.hpp"
 #include "collision_test_support.hpp"
@@ -89,7 +91,7 @@ long allocations_during_evaluate(const RobotModelPtr& robot,
 }
 
 TEST(CollisionAllocation, OwnPathsDoNotAllocate) {
-  if (!FROGGER_COUNTING_NEW) GTEST_SKIP() << "operator new is the sanitizer's";
+  if (!FROGGER_COUNTING_NEW) GTEST_SKIP() << FROGGER_SKIP_SANITIZER << " operator new is the sanitizer's";
   // Sphere vs object (SDF) and link vs table (support point): no FCL call, no allocation.
   const RobotModelPtr robot = test::single_link_robot(test::sphere_xml(0.02));
   int active = 0;
@@ -100,7 +102,7 @@ TEST(CollisionAllocation, OwnPathsDoNotAllocate) {
 }
 
 TEST(CollisionAllocation, MeshObjectSphereCoversDoNotAllocate) {
-  if (!FROGGER_COUNTING_NEW) GTEST_SKIP() << "operator new is the sanitizer's";
+  if (!FROGGER_COUNTING_NEW) GTEST_SKIP() << FROGGER_SKIP_SANITIZER << " operator new is the sanitizer's";
   // A box and a capsule against a mesh object: the sphere-cover path calls no FCL routine.
   const RobotModelPtr robot =
       test::single_link_robot(test::box_xml(0.03) + test::capsule_xml(0.01, 0.04, "0.5 0 0"));
@@ -112,7 +114,7 @@ TEST(CollisionAllocation, MeshObjectSphereCoversDoNotAllocate) {
 }
 
 TEST(CollisionAllocation, FclAllocationsPerActivePairAreBounded) {
-  if (!FROGGER_COUNTING_NEW) GTEST_SKIP() << "operator new is the sanitizer's";
+  if (!FROGGER_COUNTING_NEW) GTEST_SKIP() << FROGGER_SKIP_SANITIZER << " operator new is the sanitizer's";
   const RobotModelPtr hand = load_builtin_robot("allegro_rh");
   struct Case {
     const char* name;

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "documented_skip.hpp"
+
 #include <random>
 
 #include "counting_allocator.hpp"
@@ -15,7 +17,7 @@ namespace frogger {
 namespace {
 
 TEST(MinWeightLpAllocation, SteadyStateSolvesDoNotAllocate) {
-  if (!test::counting_allocations()) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
+  if (!test::counting_allocations()) GTEST_SKIP() << FROGGER_SKIP_SANITIZER << " allocation counting is off under AddressSanitizer";
   std::mt19937 rng(1);
   const FrictionPyramid pyramid(0.7, 4);
   const auto map = testing::SphereContactMap::random(rng, 4, 22, 0.05);

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "documented_skip.hpp"
+
 #include <filesystem>
 #include <random>
 
@@ -16,7 +18,7 @@ namespace fs = std::filesystem;
 fs::path ycb_dir() { return fs::path(FROGGER_SHARED_DIR) / "ycb"; }
 
 TEST(YcbSign, RawScansAgreeWithCleanMeshesAwayFromTheSurface) {
-  if (!fs::is_directory(ycb_dir())) GTEST_SKIP() << "no " << ycb_dir();
+  if (!fs::is_directory(ycb_dir())) GTEST_SKIP() << FROGGER_SKIP_SHARED_ABSENT << " no " << ycb_dir();
   int objects = 0;
   for (const auto& entry : fs::directory_iterator(ycb_dir())) {
     const std::string name = entry.path().filename().string();

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "documented_skip.hpp"
+
 #include "counting_allocator.hpp"
 #include "refine/grasp_problem.hpp"
 #include "refine/refiner.hpp"
@@ -91,7 +93,7 @@ Counts count_allocations(const std::string& object_name, RefineMethod method, do
 }
 
 TEST(RefineNoAllocation, FroggerEvaluationsOnPrimitive) {
-  if (!test::counting_allocations()) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
+  if (!test::counting_allocations()) GTEST_SKIP() << FROGGER_SKIP_SANITIZER << " allocation counting is off under AddressSanitizer";
   const Counts counts = count_allocations("analytic_box", RefineMethod::kFrogger);
   // Everything else (kinematics, SDF, wrench matrix, LP, chain rule) is allocation-free; what
   // remains is inside the collision evaluator (FCL's GJK/EPA), reported by the printout.
@@ -99,13 +101,13 @@ TEST(RefineNoAllocation, FroggerEvaluationsOnPrimitive) {
 }
 
 TEST(RefineNoAllocation, FroggerEvaluationsOnMesh) {
-  if (!test::counting_allocations()) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
+  if (!test::counting_allocations()) GTEST_SKIP() << FROGGER_SKIP_SANITIZER << " allocation counting is off under AddressSanitizer";
   const Counts counts = count_allocations("box", RefineMethod::kFrogger);
   EXPECT_EQ(counts.problem - counts.collision_only, 0);
 }
 
 TEST(RefineNoAllocation, EdgeMarginEvaluations) {
-  if (!test::counting_allocations()) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
+  if (!test::counting_allocations()) GTEST_SKIP() << FROGGER_SKIP_SANITIZER << " allocation counting is off under AddressSanitizer";
   for (const char* object : {"analytic_box", "box"}) {
     const Counts counts = count_allocations(object, RefineMethod::kFrogger, 0.004);
     EXPECT_EQ(counts.problem - counts.collision_only, 0) << object;
@@ -115,13 +117,13 @@ TEST(RefineNoAllocation, EdgeMarginEvaluations) {
 }
 
 TEST(RefineNoAllocation, WuEvaluations) {
-  if (!test::counting_allocations()) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
+  if (!test::counting_allocations()) GTEST_SKIP() << FROGGER_SKIP_SANITIZER << " allocation counting is off under AddressSanitizer";
   const Counts counts = count_allocations("analytic_sphere", RefineMethod::kWu);
   EXPECT_EQ(counts.problem - counts.collision_only, 0);
 }
 
 TEST(RefineNoAllocation, ReportsWholeSolve) {
-  if (!test::counting_allocations()) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
+  if (!test::counting_allocations()) GTEST_SKIP() << FROGGER_SKIP_SANITIZER << " allocation counting is off under AddressSanitizer";
   const RefineScenePtr scene = test::make_scene("allegro_rh", "analytic_sphere");
   const HeuristicSampler sampler = make_sampler(*scene, test::reproducible_sampler_options());
   SamplerWorkspace sampler_workspace(scene->robot());

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "documented_skip.hpp"
+
 #include "common/error.hpp"
 #include "object/builtin_objects.hpp"
 #include "object/primitive_mesh.hpp"
@@ -62,7 +64,7 @@ TEST(ObjectCollision, PiecesFromACollisionsDirectory) {
 
 TEST(ObjectCollision, SuppliedYcbPiecesWhenPresent) {
   const std::filesystem::path banana = std::filesystem::path(FROGGER_SHARED_DIR) / "ycb/011_banana/011_banana.obj";
-  if (!std::filesystem::exists(banana)) GTEST_SKIP() << "../shared/ycb not present";
+  if (!std::filesystem::exists(banana)) GTEST_SKIP() << FROGGER_SKIP_SHARED_ABSENT << " no " << banana;
   const std::filesystem::path directory = find_convex_pieces_directory(banana);
   ASSERT_FALSE(directory.empty());
   const auto pieces = load_convex_pieces(directory, 1.0);
