@@ -2,8 +2,9 @@
 # second gRPC stack (Node.js @grpc/grpc-js) for interoperability. The tests start their own
 # servers from $<TARGET_FILE:frogger-server>. They need Debian's python3-grpcio,
 # python3-protobuf, python3-numpy (and nodejs + npm for the Node check); without them the tests
-# are not registered and configure says why. Tests whose feature the server build lacks (Refine
-# answering UNIMPLEMENTED) exit 77, which ctest reports as skipped.
+# are not registered and configure says why. FROGGER_WITH_SIM (1 when the server is built with
+# the MuJoCo physics check) tells the tests what the build must answer; nothing is skipped for a
+# missing feature (an UNIMPLEMENTED Refine, or Evaluate's simulation in a MuJoCo build, fails).
 set(FROGGER_PYTHON3 /usr/bin/python3 CACHE FILEPATH "Debian's Python 3 for the client tests")
 
 get_property(frogger_python_client_seen GLOBAL PROPERTY FROGGER_PYTHON_CLIENT_SEEN SET)
@@ -31,6 +32,11 @@ set(frogger_python_env
   "PYTHONDONTWRITEBYTECODE=1")
 if(TARGET frogger)
   list(APPEND frogger_python_env "FROGGER_CLI=$<TARGET_FILE:frogger>")
+endif()
+if(TARGET frogger_sim)
+  list(APPEND frogger_python_env "FROGGER_WITH_SIM=1")
+else()
+  list(APPEND frogger_python_env "FROGGER_WITH_SIM=0")
 endif()
 
 # frogger_add_python_test(<name> <script> [LABELS ...] [FIXTURES ...])

@@ -1,6 +1,7 @@
-"""Shared pieces of the Python client tests: a frogger-server child process on loopback, the
-probe that tells whether Refine is wired in this build, and a runner whose exit status tells
-ctest that everything was skipped (77)."""
+"""Shared pieces of the Python client tests: a frogger-server child process on loopback (whose
+clean exit after SIGTERM every test checks), what the build has (MuJoCo), and a runner whose
+exit status tells ctest that everything was skipped (77; the test command's skip guard then
+fails unless the skip is a documented one)."""
 
 import os
 import re
@@ -13,10 +14,6 @@ import time
 import unittest
 import urllib.request
 from typing import List, Optional
-
-import grpc
-
-import frogger_client as fc
 
 SKIPPED_EXIT_CODE = 77  # ctest SKIP_RETURN_CODE
 
@@ -34,8 +31,8 @@ class ServerProcess:
 
     def __init__(self, threads: int = 2, metrics: bool = False, extra_args: List[str] = ()):
         binary = os.environ.get("FROGGER_SERVER")
-        if not binary or not os.path.isfile(binary):
-            raise unittest.SkipTest(f"FROGGER_SERVER '{binary}' is not a built frogger-server")
+        if not binary or not os.path.isfile(binary):  # CMake always sets it: a failure
+            raise RuntimeError(f"FROGGER_SERVER '{binary}' is not a built frogger-server")
         self.metrics_port: Optional[int] = free_port() if metrics else None
         metrics_address = f"127.0.0.1:{self.metrics_port}" if metrics else "off"
         self.process = subprocess.Popen(
@@ -85,6 +82,7 @@ class ServerProcess:
         self.process.wait(timeout=10)
 
     def stop(self) -> int:
+        """SIGTERM, then the exit status (SIGKILL after 20 s: then -9)."""
         if self.process.poll() is None:
             self.process.send_signal(signal.SIGTERM)
             try:
@@ -94,18 +92,21 @@ class ServerProcess:
                 self.process.wait()
         return self.process.returncode
 
+    def stop_cleanly(self) -> None:
+        """stop(), and AssertionError unless the server exited 0 (a crash or a hang on
+        shutdown is a bug), with the end of its stderr."""
+        code = self.stop()
+        if code != 0:
+            tail = "".join(self.stderr_lines[-20:])
+            raise AssertionError(f"frogger-server exited with {code} after SIGTERM:\n{tail}")
 
-def skip_unless_refine_works(client: fc.Client, robot: str = "allegro_rh",
-                             obj: str = "sphere") -> None:
-    """SkipTest when this server build still answers Refine with UNIMPLEMENTED."""
-    nominal = client.robot(robot).nominal_q
-    try:
-        client.refine(robot, obj, nominal[None, :], options={"max_evaluations": 1})
-    except fc.FroggerError as error:
-        if error.code == grpc.StatusCode.UNIMPLEMENTED:
-            raise unittest.SkipTest(f"Refine is not wired into this frogger-server build yet "
-                                    f"({error.details})") from None
-        raise
+
+def build_has_mujoco() -> bool:
+    """FROGGER_WITH_SIM from CMake: 1 when the server is built with the MuJoCo physics check."""
+    value = os.environ.get("FROGGER_WITH_SIM")
+    if value not in ("0", "1"):
+        raise RuntimeError(f"FROGGER_WITH_SIM is '{value}', expected 0 or 1 (set by CMake)")
+    return value == "1"
 
 
 def main() -> int:

@@ -12,7 +12,7 @@ import numpy as np
 
 import frogger_client as fc
 from frogger_client.rotations import matrix_from_rotation_vector, rotation_vector_from_matrix
-from frogger_test_support import ServerProcess, main, skip_unless_refine_works
+from frogger_test_support import ServerProcess, build_has_mujoco, main
 
 ASSETS = os.environ.get("FROGGER_ASSETS_DIR", "")
 EXAMPLES = os.path.join(os.path.dirname(fc.__file__), os.pardir, "examples")
@@ -54,11 +54,26 @@ class HelperTest(unittest.TestCase):
                 # Independent oracle: the axis is R's fixed direction, the angle its trace.
                 self.assertLess(np.abs(R @ axis - axis).max(), 1e-12)
                 self.assertAlmostEqual(np.trace(R), 1.0 + 2.0 * np.cos(angle), places=12)
+                # ... and R v is Rodrigues' rotation of v by +angle about axis (this tells R
+                # from its transpose, which the two checks above cannot).
+                v = rng.normal(size=3)
+                rotated = (v * np.cos(angle) + np.cross(axis, v) * np.sin(angle)
+                           + axis * axis.dot(v) * (1.0 - np.cos(angle)))
+                self.assertLess(np.abs(R @ v - rotated).max(), 1e-12)
                 self.assertLess(np.abs(R.T @ R - np.eye(3)).max(), 1e-12)
                 omega = rotation_vector_from_matrix(R)
                 self.assertLess(np.abs(matrix_from_rotation_vector(omega) - R).max(), 1e-12)
                 if angle < np.pi - 1e-6:  # at π, ±axis are both right
                     self.assertLess(np.abs(omega - angle * axis).max(), 1e-9)
+
+    def test_rotation_vector_hand_computed(self):
+        # A quarter turn about +z takes x to y (right-handed), never to -y.
+        R = matrix_from_rotation_vector(np.array([0.0, 0.0, np.pi / 2]))
+        np.testing.assert_allclose(R @ [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], atol=1e-15)
+        np.testing.assert_allclose(R @ [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], atol=1e-15)
+        # A half turn about +x flips y and z.
+        np.testing.assert_allclose(matrix_from_rotation_vector(np.array([np.pi, 0.0, 0.0])),
+                                   np.diag([1.0, -1.0, -1.0]), atol=1e-15)
 
     def test_stand_in_sampler_faces_the_object(self):
         nominal = np.linspace(0.0, 1.0, 22)
@@ -101,8 +116,7 @@ class LiveServerTest(unittest.TestCase):
     @classmethod
     def tearDownClass(cls):
         cls.client.close()
-        exit_code = cls.server.stop()
-        assert exit_code == 0, f"frogger-server exited with {exit_code}"
+        cls.server.stop_cleanly()
 
     def test_builtin_robot_describes_its_coordinates(self):
         robot = self.client.robot("allegro_rh")
@@ -190,29 +204,29 @@ class LiveServerTest(unittest.TestCase):
 
 
 class RefineTest(unittest.TestCase):
-    """Refine and RefineStream: skipped while the server answers UNIMPLEMENTED."""
+    """Refine and RefineStream (an UNIMPLEMENTED answer is a failure: Refine is wired)."""
 
     @classmethod
     def setUpClass(cls):
         cls.server = ServerProcess(threads=2)
         cls.client = fc.Client(cls.server.address, timeout=60.0)
-        cls.client.wait_for_ready(timeout=20.0)
         try:
-            skip_unless_refine_works(cls.client)
-        except unittest.SkipTest:
-            cls.tearDownClass()
+            cls.client.wait_for_ready(timeout=20.0)
+            cls.robot = cls.client.robot("allegro_rh")
+            cls.sphere = cls.client.object("sphere")
+            sampler = StandInSampler(cls.robot.nominal_q,
+                                     object_radius=float(cls.sphere.aabb_max[0]), seed=11)
+            cls.candidates = sampler.batch(12)
+            cls.batch = cls.client.refine(cls.robot, cls.sphere, cls.candidates, options=FAST)
+        except BaseException:
+            cls.client.close()
+            cls.server.kill()
             raise
-        cls.robot = cls.client.robot("allegro_rh")
-        cls.sphere = cls.client.object("sphere")
-        sampler = StandInSampler(cls.robot.nominal_q, object_radius=float(cls.sphere.aabb_max[0]),
-                                 seed=11)
-        cls.candidates = sampler.batch(12)
-        cls.batch = cls.client.refine(cls.robot, cls.sphere, cls.candidates, options=FAST)
 
     @classmethod
     def tearDownClass(cls):
         cls.client.close()
-        cls.server.stop()
+        cls.server.stop_cleanly()
 
     def test_numpy_round_trip(self):
         r = self.batch
@@ -251,13 +265,17 @@ class RefineTest(unittest.TestCase):
         plain = self.client.evaluate(self.robot, self.sphere, grasps, options=FAST)
         self.assertFalse(plain.simulated.any())
         self.assertFalse(plain.shaky_pickup_success.any())
-        try:
-            checked = self.client.evaluate(self.robot, self.sphere, grasps, options=FAST,
-                                           simulation={"seed": 2, "gravity_test": False})
-        except fc.FroggerError as error:
-            if error.code == grpc.StatusCode.UNIMPLEMENTED:
-                self.skipTest("server built without MuJoCo")
-            raise
+        simulation = {"seed": 2, "gravity_test": False}
+        if not build_has_mujoco():
+            # Without MuJoCo the physics check is absent, and says so.
+            with self.assertRaises(fc.FroggerError) as absent:
+                self.client.evaluate(self.robot, self.sphere, grasps, options=FAST,
+                                     simulation=simulation)
+            self.assertEqual(absent.exception.code, grpc.StatusCode.UNIMPLEMENTED)
+            return
+        # Built with MuJoCo: any error (UNIMPLEMENTED included) fails the test.
+        checked = self.client.evaluate(self.robot, self.sphere, grasps, options=FAST,
+                                       simulation=simulation)
         self.assertEqual(checked.simulated.tolist(), [True, True])
         np.testing.assert_array_equal(checked.normalized_min_weight, plain.normalized_min_weight)
         for i, message in enumerate(checked.messages):
@@ -350,7 +368,7 @@ class RefineTest(unittest.TestCase):
                 with fc.Client(address) as direct:
                     self.assertEqual(direct.object(box.id).id, box.id)
         finally:
-            other.stop()
+            other.stop_cleanly()
 
     def test_learning_pipeline_example_runs(self):
         script = os.path.join(EXAMPLES, "learning_pipeline.py")

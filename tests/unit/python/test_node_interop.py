@@ -13,22 +13,23 @@ import unittest
 import numpy as np
 
 import frogger_client as fc
-from frogger_test_support import ServerProcess, main, skip_unless_refine_works
+from frogger_test_support import ServerProcess, main
 
 sys.path.insert(0, os.path.join(os.path.dirname(fc.__file__), os.pardir, "examples"))
 from learning_pipeline import StandInSampler  # noqa: E402
 
-UNIMPLEMENTED = 12
 OPTIONS = {"max_evaluations": 60, "seed": 2}
 
 
 class NodeInteropTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
+        # CMake registers this test only where node and npm are installed, and the
+        # python_node_install fixture runs npm ci first: missing modules are a failure.
         node_dir = os.environ.get("FROGGER_NODE_DIR", "")
         if not os.path.isdir(os.path.join(node_dir, "node_modules", "@grpc", "grpc-js")):
-            raise unittest.SkipTest(f"no node_modules in '{node_dir}' (the python_node_install "
-                                    "fixture runs npm ci)")
+            raise AssertionError(f"no node_modules in '{node_dir}': the python_node_install "
+                                 "fixture (npm ci) did not install them")
         cls.server = ServerProcess(threads=2)
         cls.client = fc.Client(cls.server.address, timeout=60.0)
         cls.client.wait_for_ready(timeout=20.0)
@@ -49,15 +50,13 @@ class NodeInteropTest(unittest.TestCase):
     @classmethod
     def tearDownClass(cls):
         cls.client.close()
-        cls.server.stop()
+        cls.server.stop_cleanly()
 
     def test_node_gets_the_same_content_id_and_coordinates(self):
         self.assertEqual(self.node["object_id"], self.cylinder.id)
         self.assertEqual(tuple(self.node["coordinate_names"]), self.robot.coordinate_names)
 
     def test_node_refines_to_the_same_q(self):
-        if self.node["refine"].get("code") == UNIMPLEMENTED:
-            skip_unless_refine_works(self.client)  # skips, with the server's reason
         self.assertNotIn("code", self.node["refine"], self.node["refine"])
         python = self.client.refine(self.robot, self.cylinder, self.q0[None, :], options=OPTIONS)
         node_q = np.asarray(self.node["refine"]["q"], dtype=np.float64)
@@ -67,10 +66,8 @@ class NodeInteropTest(unittest.TestCase):
 
     def test_node_refines_to_the_same_q_as_the_cpp_client(self):
         cli = os.environ.get("FROGGER_CLI", "")
-        if not os.path.isfile(cli):
-            self.skipTest("no frogger CLI (FROGGER_CLI) in this build")
-        if self.node["refine"].get("code") == UNIMPLEMENTED:
-            skip_unless_refine_works(self.client)
+        self.assertTrue(os.path.isfile(cli), f"FROGGER_CLI '{cli}' is not the built frogger CLI")
+        self.assertNotIn("code", self.node["refine"], self.node["refine"])
         with tempfile.TemporaryDirectory() as directory:
             candidates = os.path.join(directory, "candidates.json")
             report = os.path.join(directory, "cpp.json")

@@ -12,7 +12,7 @@ import unittest
 import numpy as np
 
 import frogger_client as fc
-from frogger_test_support import ServerProcess, main, skip_unless_refine_works
+from frogger_test_support import ServerProcess, main
 
 sys.path.insert(0, os.path.join(os.path.dirname(fc.__file__), os.pardir, "examples"))
 from learning_pipeline import StandInSampler  # noqa: E402
@@ -27,15 +27,18 @@ class ScaleOutTest(unittest.TestCase):
         self.replicas = [ServerProcess(threads=1, metrics=True) for _ in range(3)]
 
     def tearDown(self):
+        # The victim was SIGKILLed (-9); every other replica must exit 0 after SIGTERM.
         for replica in self.replicas:
-            replica.stop()
+            if replica is self.replicas[2]:
+                replica.stop()
+            else:
+                replica.stop_cleanly()
 
     def test_batch_survives_a_replica_killed_mid_batch(self):
         client = fc.Client([r.address for r in self.replicas], timeout=60.0)
         client.wait_for_ready(timeout=20.0)
         for _ in range(6):  # let every subchannel connect, so round_robin uses all three
             client.list_models()
-        skip_unless_refine_works(client)
         robot = client.robot("allegro_rh")
         # Registered through the channel, so it reaches one replica: the others answer NOT_FOUND
         # and the client registers it again where needed.
