@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -43,6 +44,8 @@ class CliRemote : public ::testing::Test {
                                  "--log-level", "error", "--drain-timeout", "10"});
   }
   static void TearDownTestSuite() {
+    // A crash or a hang on shutdown is a bug: the server must exit 0 after SIGTERM.
+    EXPECT_EQ(server_->terminate(std::chrono::seconds(20)), 0);
     delete server_;
     server_ = nullptr;
   }

@@ -535,6 +535,12 @@ TEST(ClientScaleOut, BatchSurvivesAReplicaKilledMidBatch) {
     for (int k = 0; k < got.q_size(); ++k) EXPECT_EQ(got.q(k), want.q(k)) << "candidate " << i;
     EXPECT_EQ(got.feasible(), want.feasible());
   }
+  // The survivors shut down cleanly after SIGTERM (the victim was SIGKILLed).
+  for (int r = 0; r < 3; ++r) {
+    if (r != victim) {
+      EXPECT_EQ(replicas[static_cast<std::size_t>(r)]->terminate(std::chrono::seconds(20)), 0) << "replica " << r;
+    }
+  }
 }
 
 TEST(ClientScaleOut, BadTargetListsAreRejectedWithTheField) {
