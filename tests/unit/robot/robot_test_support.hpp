@@ -6,6 +6,7 @@
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -45,7 +46,15 @@ inline std::vector<RobotUnderTest> all_test_robots() {
       load_test_robot("chain.urdf", "chain_fixed.hand.json"),
       load_test_robot("mimic.urdf", "mimic.hand.json"),
   };
-  for (const std::string& name : builtin_robot_names()) {
+  // The built-in robots are committed assets: without them the KDL and finite-difference tests
+  // would silently cover only the toy robots above.
+  const std::vector<std::string> builtin = builtin_robot_names();
+  if (builtin.size() < 3) {
+    throw std::runtime_error("all_test_robots: expected the 3 committed robots in " +
+                             std::string(assets_directory()) + "/robots, found " +
+                             std::to_string(builtin.size()));
+  }
+  for (const std::string& name : builtin) {
     const std::filesystem::path urdf =
         std::filesystem::path(assets_directory()) / "robots" / name / (name + ".urdf");
     robots.push_back({name, load_builtin_robot(name), read_text(urdf)});

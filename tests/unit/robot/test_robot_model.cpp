@@ -229,8 +229,10 @@ TEST(RobotModel, FromStringsResolvesMeshesThroughTheResolver) {
 }
 
 TEST(BuiltinRobots, LoadWithoutWarningsAndConsistentLayout) {
+  // The assets are committed: every one of them must be found (a missing one is a failure).
   const std::vector<std::string> names = builtin_robot_names();
-  if (names.empty()) GTEST_SKIP() << "no robots in " << assets_directory() << "/robots";
+  EXPECT_THAT(names, ::testing::ElementsAre("allegro_rh", "barrett_bh280", "fr3_allegro_rh"))
+      << "in " << assets_directory() << "/robots";
   for (const std::string& name : names) {
     SCOPED_TRACE(name);
     const RobotModelPtr model = load_builtin_robot(name);
@@ -248,10 +250,6 @@ TEST(BuiltinRobots, LoadWithoutWarningsAndConsistentLayout) {
 }
 
 TEST(BuiltinRobots, AllegroHasTheDocumentedShape) {
-  const auto names = builtin_robot_names();
-  if (std::find(names.begin(), names.end(), "allegro_rh") == names.end()) {
-    GTEST_SKIP() << "allegro_rh not present";
-  }
   const RobotModelPtr model = load_builtin_robot("allegro_rh");
   EXPECT_EQ(model->nq(), 22);
   EXPECT_EQ(model->fingertips().size(), 4u);

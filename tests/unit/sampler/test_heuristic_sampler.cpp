@@ -1,9 +1,9 @@
 // The heuristic initial-guess sampler: palm placement, table rules, fingertip targets, base
-// pose consistency, determinism, input errors, and the time per sample.
+// pose consistency, determinism and input errors. (The time per sample is a benchmark:
+// tests/bench/sampler/bench_sampler.)
 #include "sampler/heuristic_sampler.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -53,7 +53,7 @@ double palm_to_box_surface(const ObjectModel& object, const Eigen::Isometry3d& X
 }
 
 TEST(HeuristicSampler, FloatingPalmsFaceTheObjectAtTheRightDistance) {
-  FROGGER_LOAD_ROBOT_OR_SKIP(robot, "allegro_rh");
+  FROGGER_LOAD_ROBOT(robot, "allegro_rh");
   const ObjectPtr object = box_object(Eigen::Vector3d(0.06, 0.05, 0.09));
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
   X_WO.linear() = Eigen::AngleAxisd(0.4, Eigen::Vector3d(0, 1, 1).normalized()).toRotationMatrix();
@@ -91,7 +91,7 @@ TEST(HeuristicSampler, FloatingPalmsFaceTheObjectAtTheRightDistance) {
 }
 
 TEST(HeuristicSampler, FingertipTargetsFollowTheHandLayout) {
-  FROGGER_LOAD_ROBOT_OR_SKIP(robot, "allegro_rh");
+  FROGGER_LOAD_ROBOT(robot, "allegro_rh");
   const ObjectPtr object = box_object(Eigen::Vector3d(0.08, 0.05, 0.03));
   const HeuristicSampler sampler(robot, object, Eigen::Isometry3d::Identity());
   const HandLayout& layout = sampler.hand_layout();
@@ -122,8 +122,7 @@ TEST(HeuristicSampler, FingertipTargetsFollowTheHandLayout) {
 
 TEST(HeuristicSampler, HandLayoutOfEveryBuiltinHand) {
   for (const char* name : {"allegro_rh", "fr3_allegro_rh", "barrett_bh280"}) {
-    const RobotModelPtr robot = testing::load_robot_if_present(name);
-    if (!robot) continue;
+    const RobotModelPtr robot = load_builtin_robot(name);
     const HandLayout layout = compute_hand_layout(*robot);
     EXPECT_GE(layout.thumb, 0) << name;
     EXPECT_EQ(layout.fingers_by_spread.size() + 1, robot->fingertips().size()) << name;
@@ -134,7 +133,7 @@ TEST(HeuristicSampler, HandLayoutOfEveryBuiltinHand) {
 }
 
 TEST(HeuristicSampler, ShortObjectsOnATableAreApproachedFromAbove) {
-  FROGGER_LOAD_ROBOT_OR_SKIP(robot, "fr3_allegro_rh");
+  FROGGER_LOAD_ROBOT(robot, "fr3_allegro_rh");
   const ObjectPtr slab = box_object(Eigen::Vector3d(0.12, 0.09, 0.012));  // 1.2 cm high
   const Eigen::Isometry3d X_WO = on_table(*slab);
   const HeuristicSampler sampler(robot, slab, X_WO, table_options());
@@ -156,7 +155,7 @@ TEST(HeuristicSampler, ShortObjectsOnATableAreApproachedFromAbove) {
 }
 
 TEST(HeuristicSampler, TablePalmDistanceGrowsForLowObjects) {
-  FROGGER_LOAD_ROBOT_OR_SKIP(robot, "fr3_allegro_rh");
+  FROGGER_LOAD_ROBOT(robot, "fr3_allegro_rh");
   const auto distance_for_height = [&](double height) {
     const ObjectPtr object = box_object(Eigen::Vector3d(0.08, 0.07, height));
     return HeuristicSampler(robot, object, on_table(*object), table_options()).palm_distance();
@@ -167,7 +166,7 @@ TEST(HeuristicSampler, TablePalmDistanceGrowsForLowObjects) {
 }
 
 TEST(HeuristicSampler, NoPalmBelowTheTableForTallObjects) {
-  FROGGER_LOAD_ROBOT_OR_SKIP(robot, "fr3_allegro_rh");
+  FROGGER_LOAD_ROBOT(robot, "fr3_allegro_rh");
   const ObjectPtr object = box_object(Eigen::Vector3d(0.06, 0.05, 0.12));
   const Eigen::Isometry3d X_WO = on_table(*object);
   SamplerOptions options = table_options();
@@ -193,7 +192,7 @@ TEST(HeuristicSampler, NoPalmBelowTheTableForTallObjects) {
 }
 
 TEST(HeuristicSampler, BarrettHandSamplesSatisfyCouplings) {
-  FROGGER_LOAD_ROBOT_OR_SKIP(robot, "barrett_bh280");
+  FROGGER_LOAD_ROBOT(robot, "barrett_bh280");
   const HeuristicSampler sampler(robot, load_builtin_object("analytic_cylinder"),
                                  Eigen::Isometry3d::Identity());
   SamplerWorkspace ws(*robot);
@@ -207,8 +206,7 @@ TEST(HeuristicSampler, BarrettHandSamplesSatisfyCouplings) {
 
 TEST(HeuristicSampler, SameSeedGivesIdenticalGuesses) {
   for (const char* name : {"allegro_rh", "fr3_allegro_rh"}) {
-    const RobotModelPtr robot = testing::load_robot_if_present(name);
-    if (!robot) continue;
+    const RobotModelPtr robot = load_builtin_robot(name);
     const ObjectPtr object = box_object(Eigen::Vector3d(0.06, 0.05, 0.04));
     SamplerOptions options;
     options.ik.time_limit_s = std::numeric_limits<double>::infinity();  // only iteration caps
@@ -232,7 +230,7 @@ TEST(HeuristicSampler, SameSeedGivesIdenticalGuesses) {
 }
 
 TEST(HeuristicSampler, RejectsBadInputs) {
-  FROGGER_LOAD_ROBOT_OR_SKIP(robot, "allegro_rh");
+  FROGGER_LOAD_ROBOT(robot, "allegro_rh");
   const ObjectPtr object = box_object(Eigen::Vector3d(0.06, 0.05, 0.04));
   const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
   EXPECT_THROW(HeuristicSampler(nullptr, object, I), InputError);
@@ -260,42 +258,11 @@ TEST(HeuristicSampler, RejectsBadInputs) {
   throws_with([](SamplerOptions& o) { o.table_height = 0.0; });
 
   // A workspace built for another robot.
-  const RobotModelPtr other = testing::load_robot_if_present("barrett_bh280");
-  if (other) {
-    const HeuristicSampler sampler(robot, object, I);
-    SamplerWorkspace wrong(*other);
-    std::mt19937_64 rng(1);
-    EXPECT_THROW(sampler.sample(rng, wrong), InputError);
-  }
-}
-
-double median_sample_seconds(const HeuristicSampler& sampler, int samples) {
-  SamplerWorkspace ws(sampler.robot());
-  std::mt19937_64 rng(2023);
-  std::vector<double> seconds;
-  for (int i = 0; i < samples; ++i) {
-    const auto start = std::chrono::steady_clock::now();
-    const InitialGuess guess = sampler.sample(rng, ws);
-    seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-    EXPECT_TRUE(guess.q.allFinite());
-  }
-  std::nth_element(seconds.begin(), seconds.begin() + samples / 2, seconds.end());
-  return seconds[static_cast<size_t>(samples / 2)];
-}
-
-TEST(HeuristicSampler, ReportsMedianTimePerSample) {
-  const ObjectPtr object = load_builtin_object("analytic_box");
-  if (const RobotModelPtr hand = testing::load_robot_if_present("allegro_rh")) {
-    const double t = median_sample_seconds(HeuristicSampler(hand, object, Eigen::Isometry3d::Identity()), 51);
-    std::printf("[ timing ] allegro_rh floating, analytic_box: median %.3f ms per sample\n", 1e3 * t);
-    EXPECT_LT(t, 0.15);  // the default IK time cap is 0.1 s
-  }
-  if (const RobotModelPtr arm = testing::load_robot_if_present("fr3_allegro_rh")) {
-    const double t =
-        median_sample_seconds(HeuristicSampler(arm, object, on_table(*object), table_options()), 51);
-    std::printf("[ timing ] fr3_allegro_rh on table, analytic_box: median %.3f ms per sample\n", 1e3 * t);
-    EXPECT_LT(t, 0.15);
-  }
+  const RobotModelPtr other = load_builtin_robot("barrett_bh280");
+  const HeuristicSampler sampler(robot, object, I);
+  SamplerWorkspace wrong(*other);
+  std::mt19937_64 rng(1);
+  EXPECT_THROW(sampler.sample(rng, wrong), InputError);
 }
 
 }  // namespace

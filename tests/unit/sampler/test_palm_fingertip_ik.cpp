@@ -49,7 +49,7 @@ IkTargets targets_at(const RobotModel& m, KinematicsData& data, const Eigen::Vec
 class IkOnRobot : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(IkOnRobot, ReachesTargetsFromForwardKinematicsOfRandomConfigurations) {
-  FROGGER_LOAD_ROBOT_OR_SKIP(robot, GetParam());
+  FROGGER_LOAD_ROBOT(robot, GetParam());
   IkOptions options;
   options.max_iterations = 300;
   options.time_limit_s = std::numeric_limits<double>::infinity();
@@ -87,7 +87,7 @@ TEST_P(IkOnRobot, ReachesTargetsFromForwardKinematicsOfRandomConfigurations) {
 }
 
 TEST_P(IkOnRobot, ResidualJacobianMatchesCentralDifferences) {
-  FROGGER_LOAD_ROBOT_OR_SKIP(robot, GetParam());
+  FROGGER_LOAD_ROBOT(robot, GetParam());
   const PalmFingertipIk ik(robot, IkOptions{});
   IkWorkspace ws(*robot);
   std::mt19937_64 rng(5);
@@ -123,7 +123,7 @@ INSTANTIATE_TEST_SUITE_P(BuiltinRobots, IkOnRobot,
                          ::testing::Values("allegro_rh", "fr3_allegro_rh", "barrett_bh280"));
 
 TEST(PalmFingertipIk, CouplingsAreEliminated) {
-  FROGGER_LOAD_ROBOT_OR_SKIP(robot, "barrett_bh280");
+  FROGGER_LOAD_ROBOT(robot, "barrett_bh280");
   const PalmFingertipIk ik(robot, IkOptions{});
   EXPECT_EQ(ik.num_free_coordinates(),
             robot->nq() - robot->num_base_coordinates() - static_cast<int>(robot->couplings().size()));
@@ -135,7 +135,7 @@ TEST(PalmFingertipIk, CouplingsAreEliminated) {
 }
 
 TEST(PalmFingertipIk, RejectsBadInputs) {
-  FROGGER_LOAD_ROBOT_OR_SKIP(robot, "allegro_rh");
+  FROGGER_LOAD_ROBOT(robot, "allegro_rh");
   EXPECT_THROW(PalmFingertipIk(nullptr, IkOptions{}), InputError);
   IkOptions bad;
   bad.max_iterations = 0;

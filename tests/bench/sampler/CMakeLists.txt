@@ -1,0 +1,2 @@
+add_executable(bench_sampler bench_sampler.cpp)
+target_link_libraries(bench_sampler PRIVATE frogger_sampler benchmark::benchmark frogger_warnings)
