@@ -13,6 +13,7 @@ struct GlpkSolution {
   bool feasible = false;
   bool optimal = false;
   double l = 0.0;
+  double sum_dual = 0.0;  ///< GLPK's dual value (multiplier) of the row 1^T w = 1
 };
 
 inline GlpkSolution glpk_min_weight(const Eigen::Matrix<double, 6, Eigen::Dynamic>& W) {
@@ -56,6 +57,7 @@ inline GlpkSolution glpk_min_weight(const Eigen::Matrix<double, 6, Eigen::Dynami
   GlpkSolution solution;
   const int status = glp_get_status(lp);
   solution.l = glp_get_obj_val(lp);
+  solution.sum_dual = glp_get_row_dual(lp, 7);
   solution.optimal = status == GLP_OPT;
   solution.feasible = status != GLP_NOFEAS;
   glp_delete_prob(lp);

@@ -222,15 +222,20 @@ TEST(MinWeightLp, GradientMatchesCentralDifferencesInContacts) {
   }
 }
 
-TEST(MinWeightLp, MultiplierOfTheSumEqualsTheValue) {
-  // l* is positively homogeneous in the right-hand side s of 1^T w = s, so dl*/ds = l*.
+TEST(MinWeightLp, MultiplierOfTheSumMatchesGlpksDual) {
+  // The reported multiplier of 1^T w = 1 against GLPK's dual value of that row on the original
+  // formulation (independent of how the solver fills `lambda`); both must equal l*, since l* is
+  // positively homogeneous in the right-hand side s of 1^T w = s (dl*/ds = l*).
   testing::LpInstanceGenerator gen(13);
   MinWeightLp solver;
   for (int k = 0; k < 20; ++k) {
     const auto inst = gen.grasp(4, 0.2, "grasp");
     const MinWeightResult& r = solver.solve(inst.W);
     ASSERT_EQ(r.status, LpStatus::kOptimal);
-    EXPECT_EQ(r.lambda, r.l);
+    const testing::GlpkSolution glpk = testing::glpk_min_weight(inst.W);
+    ASSERT_TRUE(glpk.optimal);
+    EXPECT_NEAR(r.lambda, glpk.sum_dual, 1e-9 * std::max(1.0, std::abs(glpk.sum_dual))) << "instance " << k;
+    EXPECT_NEAR(glpk.sum_dual, glpk.l, 1e-9) << "instance " << k;
   }
 }
 
