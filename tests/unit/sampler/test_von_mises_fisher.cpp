@@ -41,10 +41,13 @@ TEST(VonMisesFisher, MeanResultantLengthMatchesAnalyticValueForKappa20) {
   }
   const double analytic = 1.0 / std::tanh(kappa) - 1.0 / kappa;  // 0.95
   EXPECT_NEAR(von_mises_fisher_mean_cosine(kappa), analytic, 1e-15);
-  // sd(w) ≈ 0.05, so the mean of 20000 draws has sd ≈ 3.5e-4: 2e-3 is ~6 sigma.
-  EXPECT_NEAR(sum.norm() / samples, analytic, 2e-3);
-  EXPECT_NEAR(sum_w / samples, analytic, 2e-3);
-  EXPECT_NEAR(sum_w2 / samples, mean_squared_cosine(kappa), 3e-3);
+  // Five standard errors of the sample means, sd(w) from the closed-form moments; w² is
+  // 2-Lipschitz on [−1, 1], so sd(w²) ≤ 2 sd(w).
+  const double sd_w = std::sqrt(mean_squared_cosine(kappa) - analytic * analytic);
+  const double se_w = 5.0 * sd_w / std::sqrt(static_cast<double>(samples));
+  EXPECT_NEAR(sum.norm() / samples, analytic, se_w);
+  EXPECT_NEAR(sum_w / samples, analytic, se_w);
+  EXPECT_NEAR(sum_w2 / samples, mean_squared_cosine(kappa), 2.0 * se_w);
   // The mean direction is μ: the tangential part averages out.
   EXPECT_GT((sum / sum.norm()).dot(mu), 1.0 - 1e-5);
   EXPECT_NEAR(static_cast<double>(above) / samples, tail_probability(kappa, 0.9), 0.01);
@@ -57,8 +60,13 @@ TEST(VonMisesFisher, MeanCosineForOtherConcentrations) {
     double sum_w = 0.0;
     constexpr int samples = 20000;
     for (int i = 0; i < samples; ++i) sum_w += mu.dot(sample_von_mises_fisher(mu, kappa, rng));
-    // sd(w) ≤ 0.6 for these κ: 0.015 is > 3 sigma of the mean.
-    EXPECT_NEAR(sum_w / samples, von_mises_fisher_mean_cosine(kappa), 0.015) << "kappa " << kappa;
+    // The closed form E[w] = coth κ − 1/κ (not the implementation's own function), within 5
+    // standard errors of the sample mean, sd(w) from the closed-form variance E[w²] − E[w]².
+    const double mean = 1.0 / std::tanh(kappa) - 1.0 / kappa;
+    const double sd = std::sqrt(mean_squared_cosine(kappa) - mean * mean);
+    const double tolerance = 5.0 * sd / std::sqrt(static_cast<double>(samples));
+    EXPECT_NEAR(sum_w / samples, mean, tolerance) << "kappa " << kappa;
+    EXPECT_NEAR(von_mises_fisher_mean_cosine(kappa), mean, 1e-14) << "kappa " << kappa;
   }
 }
 
