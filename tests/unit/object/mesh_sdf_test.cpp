@@ -11,7 +11,9 @@
 #include <vector>
 
 #include "common/error.hpp"
+#include "object/closest_point_triangle.hpp"
 #include "object/object_model.hpp"
+#include "object/winding_number.hpp"
 #include "object/primitive_mesh.hpp"
 #include "test_helpers.hpp"
 
@@ -64,6 +66,38 @@ const std::vector<MeshedPrimitive>& meshed_primitives() {
     return result;
   }();
   return all;
+}
+
+// The test oracles themselves on hand-computed values, then the engine's kernels against them.
+TEST(MeshOracles, HandComputedClosestPointsAndSolidAngles) {
+  const Vector3d a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
+  const auto closest = [&](const Vector3d& q) { return test::oracle_closest_point_on_triangle(q, a, b, c); };
+  EXPECT_LT((closest(Vector3d(0.2, 0.2, 1.0)) - Vector3d(0.2, 0.2, 0.0)).norm(), 1e-15);  // face
+  EXPECT_LT((closest(Vector3d(2.0, -1.0, 0.5)) - b).norm(), 1e-15);                       // vertex
+  EXPECT_LT((closest(Vector3d(1.0, 1.0, -2.0)) - Vector3d(0.5, 0.5, 0.0)).norm(), 1e-15);  // hypotenuse
+  EXPECT_LT((closest(Vector3d(-1.0, 0.25, 3.0)) - Vector3d(0.0, 0.25, 0.0)).norm(), 1e-15);  // leg
+  // The first octant's triangle seen from the origin covers 1/8 of the sphere: 4π/8.
+  const Vector3d x(1, 0, 0), y(0, 1, 0), z(0, 0, 1);
+  EXPECT_NEAR(test::oracle_triangle_solid_angle(Vector3d::Zero(), x, y, z), M_PI / 2, 1e-14);
+  EXPECT_NEAR(test::oracle_triangle_solid_angle(Vector3d::Zero(), x, z, y), -M_PI / 2, 1e-14);
+  // A small triangle far away: area · cos / r².
+  const double far = test::oracle_triangle_solid_angle(Vector3d(0, 0, -100), Vector3d(0, 0, 0),
+                                                       Vector3d(1, 0, 0), Vector3d(0, 1, 0));
+  EXPECT_NEAR(far, 0.5 / (100.0 * 100.0), 1e-7);
+}
+
+TEST(MeshOracles, EngineKernelsMatchTheIndependentOracles) {
+  std::mt19937_64 rng(31);
+  for (int trial = 0; trial < 5000; ++trial) {
+    const Vector3d a = test::random_point(rng, Vector3d::Constant(1.0));
+    const Vector3d b = test::random_point(rng, Vector3d::Constant(1.0));
+    const Vector3d c = test::random_point(rng, Vector3d::Constant(1.0));
+    const Vector3d q = test::random_point(rng, Vector3d::Constant(2.0));
+    const Vector3d expected = test::oracle_closest_point_on_triangle(q, a, b, c);
+    EXPECT_LT((closest_point_on_triangle(q, a, b, c).point - expected).norm(), 1e-12) << "trial " << trial;
+    EXPECT_NEAR(triangle_solid_angle(q, a, b, c), test::oracle_triangle_solid_angle(q, a, b, c), 1e-9)
+        << "trial " << trial;
+  }
 }
 
 TEST(MeshSdf, FinelyMeshedPrimitivesAreWatertight) {

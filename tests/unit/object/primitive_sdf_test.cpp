@@ -151,6 +151,38 @@ TEST(PrimitiveSdf, SphereAndBoxValuesAreExact) {
               std::sqrt(0.03 * 0.03 + 0.04 * 0.04), 1e-15);
 }
 
+TEST(PrimitiveSdf, CylinderAndCapsuleValuesAreHandComputed) {
+  // Cylinder radius 30 mm, length 100 mm (z in [-50, 50] mm).
+  const Primitive cylinder = Primitive::cylinder(0.03, 0.1);
+  const auto cyl = [&](double x, double y, double z) { return primitive_signed_distance(cylinder, Vector3d(x, y, z)); };
+  EXPECT_NEAR(cyl(0.0, 0.0, 0.0), -0.03, 1e-15);             // centre: the side is nearest
+  EXPECT_NEAR(cyl(0.05, 0.0, 0.0), 0.02, 1e-15);             // beside the side
+  EXPECT_NEAR(cyl(0.01, 0.0, 0.08), 0.03, 1e-15);            // above the cap
+  EXPECT_NEAR(cyl(0.0, 0.02, 0.045), -0.005, 1e-15);         // inside, nearer the cap
+  EXPECT_NEAR(cyl(0.018, 0.024, 0.0), 0.0, 1e-15);           // on the side (rho = 30 mm)
+  EXPECT_NEAR(cyl(0.06, 0.08, 0.09), std::hypot(0.07, 0.04), 1e-15);  // off the rim
+  EXPECT_NEAR(cyl(0.0, 0.0, -0.06), 0.01, 1e-15);            // below the bottom cap
+  SdfResult r = evaluate(cylinder, Vector3d(0.06, 0.08, 0.09));
+  EXPECT_LT((r.gradient - Vector3d(0.07 * 0.6, 0.07 * 0.8, 0.04) / std::hypot(0.07, 0.04)).norm(), 1e-12);
+  EXPECT_LT((r.closest_point - Vector3d(0.018, 0.024, 0.05)).norm(), 1e-15);
+  r = evaluate(cylinder, Vector3d(0.0, 0.02, 0.045));
+  EXPECT_LT((r.gradient - Vector3d(0, 0, 1)).norm(), 1e-12);
+
+  // Capsule radius 25 mm, segment 60 mm (z in [-30, 30] mm), total length 110 mm.
+  const Primitive capsule = Primitive::capsule(0.025, 0.06);
+  const auto cap = [&](double x, double y, double z) { return primitive_signed_distance(capsule, Vector3d(x, y, z)); };
+  EXPECT_NEAR(cap(0.0, 0.0, 0.0), -0.025, 1e-15);
+  EXPECT_NEAR(cap(0.04, 0.0, 0.01), 0.015, 1e-15);           // beside the segment
+  EXPECT_NEAR(cap(0.0, 0.0, 0.07), 0.015, 1e-15);            // beyond the top: |(0,0,0.04)| − r
+  EXPECT_NEAR(cap(0.03, 0.0, 0.07), 0.025, 1e-15);           // |(0.03, 0, 0.04)| = 0.05
+  EXPECT_NEAR(cap(0.0, 0.0, -0.04), -0.015, 1e-15);          // inside the bottom hemisphere
+  EXPECT_NEAR(cap(0.006, 0.008, 0.02), -0.015, 1e-15);       // rho = 10 mm inside
+  EXPECT_NEAR(cap(0.0, 0.0, 0.055), 0.0, 1e-15);             // the tip
+  r = evaluate(capsule, Vector3d(0.03, 0.0, 0.07));
+  EXPECT_LT((r.gradient - Vector3d(0.6, 0.0, 0.8)).norm(), 1e-12);
+  EXPECT_LT((r.closest_point - Vector3d(0.015, 0.0, 0.05)).norm(), 1e-15);
+}
+
 TEST(PrimitiveSdf, InvalidParametersThrowInputError) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();

@@ -1,12 +1,14 @@
 #include "test_helpers.hpp"
 
+#include <Eigen/Dense>
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <cstdint>
 #include <cstring>
 #include <sstream>
 
-#include "object/closest_point_triangle.hpp"
-#include "object/winding_number.hpp"
 
 namespace frogger::test {
 
@@ -23,12 +25,68 @@ Vector3d random_direction(std::mt19937_64& rng) {
   return v.normalized();
 }
 
+namespace {
+
+// Closest point of segment [a, b] to q: the clamped orthogonal projection.
+Vector3d closest_on_segment(const Vector3d& q, const Vector3d& a, const Vector3d& b) {
+  const Vector3d ab = b - a;
+  const double length_sq = ab.squaredNorm();
+  if (length_sq == 0.0) return a;
+  const double t = std::clamp((q - a).dot(ab) / length_sq, 0.0, 1.0);
+  return a + t * ab;
+}
+
+}  // namespace
+
+Vector3d oracle_closest_point_on_triangle(const Vector3d& q, const Vector3d& a, const Vector3d& b,
+                                          const Vector3d& c) {
+  // Project q onto the triangle's plane and solve for its barycentric coordinates with the
+  // 2x2 normal equations; inside (all >= 0) it is the answer, otherwise the nearest point lies
+  // on the boundary: the best of the three clamped edge projections. (Written independently of
+  // the engine's Voronoi-region walk in closest_point_triangle.cpp.)
+  const Vector3d e0 = b - a;
+  const Vector3d e1 = c - a;
+  Eigen::Matrix2d gram;
+  gram << e0.dot(e0), e0.dot(e1), e0.dot(e1), e1.dot(e1);
+  const Eigen::Vector2d rhs((q - a).dot(e0), (q - a).dot(e1));
+  const double det = gram.determinant();
+  if (std::abs(det) > 1e-30 * gram.cwiseAbs().maxCoeff() * gram.cwiseAbs().maxCoeff()) {
+    const Eigen::Vector2d st = gram.inverse() * rhs;
+    if (st[0] >= 0.0 && st[1] >= 0.0 && st[0] + st[1] <= 1.0) return a + st[0] * e0 + st[1] * e1;
+  }
+  Vector3d best = closest_on_segment(q, a, b);
+  for (const Vector3d& candidate : {closest_on_segment(q, b, c), closest_on_segment(q, c, a)}) {
+    if ((candidate - q).squaredNorm() < (best - q).squaredNorm()) best = candidate;
+  }
+  return best;
+}
+
+double oracle_triangle_solid_angle(const Vector3d& q, const Vector3d& a, const Vector3d& b,
+                                   const Vector3d& c) {
+  // L'Huilier's theorem on the spherical triangle that a, b, c cut from the unit sphere about
+  // q: with side arcs (angles between the directions) θa, θb, θc and s their half sum,
+  //   tan(E/4) = sqrt(tan(s/2) tan((s−θa)/2) tan((s−θb)/2) tan((s−θc)/2)),
+  // E the spherical excess = the solid angle; its sign is that of det[a−q, b−q, c−q]. (The
+  // engine uses the Van Oosterom–Strackee formula: a different route to the same value.)
+  const Vector3d u = (a - q).normalized(), v = (b - q).normalized(), w = (c - q).normalized();
+  const auto arc = [](const Vector3d& x, const Vector3d& y) {
+    return std::atan2(x.cross(y).norm(), x.dot(y));
+  };
+  const double theta_a = arc(v, w), theta_b = arc(u, w), theta_c = arc(u, v);
+  const double s = 0.5 * (theta_a + theta_b + theta_c);
+  const double product = std::tan(0.5 * s) * std::tan(0.5 * (s - theta_a)) *
+                         std::tan(0.5 * (s - theta_b)) * std::tan(0.5 * (s - theta_c));
+  const double excess = 4.0 * std::atan(std::sqrt(std::max(0.0, product)));
+  const double orientation = (a - q).dot((b - q).cross(c - q));
+  return orientation >= 0.0 ? excess : -excess;
+}
+
 double brute_force_distance(const TriangleMesh& mesh, const Vector3d& q) {
   double best = std::numeric_limits<double>::infinity();
   for (const Eigen::Vector3i& f : mesh.faces) {
-    const auto c = closest_point_on_triangle(q, mesh.vertices[f[0]], mesh.vertices[f[1]],
-                                             mesh.vertices[f[2]]);
-    best = std::min(best, (c.point - q).squaredNorm());
+    const Vector3d c = oracle_closest_point_on_triangle(q, mesh.vertices[f[0]], mesh.vertices[f[1]],
+                                                        mesh.vertices[f[2]]);
+    best = std::min(best, (c - q).squaredNorm());
   }
   return std::sqrt(best);
 }
@@ -36,7 +94,8 @@ double brute_force_distance(const TriangleMesh& mesh, const Vector3d& q) {
 double brute_force_winding_number(const TriangleMesh& mesh, const Vector3d& q) {
   double total = 0.0;
   for (const Eigen::Vector3i& f : mesh.faces) {
-    total += triangle_solid_angle(q, mesh.vertices[f[0]], mesh.vertices[f[1]], mesh.vertices[f[2]]);
+    total += oracle_triangle_solid_angle(q, mesh.vertices[f[0]], mesh.vertices[f[1]],
+                                         mesh.vertices[f[2]]);
   }
   return total / (4.0 * 3.14159265358979323846);
 }

@@ -15,6 +15,16 @@ Eigen::Vector3d random_point(std::mt19937_64& rng, const Eigen::Vector3d& half);
 /// Uniform unit vector.
 Eigen::Vector3d random_direction(std::mt19937_64& rng);
 
+/// Closest point of triangle abc to q: barycentric projection, else the best clamped edge
+/// projection. Independent of the engine's closest_point_on_triangle.
+Eigen::Vector3d oracle_closest_point_on_triangle(const Eigen::Vector3d& q, const Eigen::Vector3d& a,
+                                                 const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+
+/// Signed solid angle of triangle abc seen from q (L'Huilier's theorem), positive when abc is
+/// counter-clockwise seen from q. Independent of the engine's triangle_solid_angle.
+double oracle_triangle_solid_angle(const Eigen::Vector3d& q, const Eigen::Vector3d& a,
+                                   const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+
 /// Unsigned distance to the mesh by checking every triangle (the BVH oracle).
 double brute_force_distance(const TriangleMesh& mesh, const Eigen::Vector3d& q);
 
