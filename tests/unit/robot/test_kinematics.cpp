@@ -1,7 +1,13 @@
 // Point Jacobians against central finite differences of forward kinematics, and the base pose
 // conversions.
 
+#include <algorithm>
+#include <cmath>
 #include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
 
 #include <gtest/gtest.h>
 
@@ -15,6 +21,40 @@ namespace frogger {
 namespace {
 
 constexpr int kConfigurationsPerRobot = 1000;
+
+TEST(So3, ExpMatchesEigenAngleAxis) {
+  // Independent oracle: Eigen's angle-axis rotation (quaternion route), over all angles up to
+  // and past π, and a tiny angle where the Taylor branch is taken.
+  std::mt19937 rng(5);
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> angle(0.0, 2.0 * M_PI);
+  for (int trial = 0; trial < 1000; ++trial) {
+    const Eigen::Vector3d axis = Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+    const double theta = trial == 0 ? 1e-9 : angle(rng);
+    const Eigen::Matrix3d expected = Eigen::AngleAxisd(theta, axis).toRotationMatrix();
+    EXPECT_LT((so3_exp(theta * axis) - expected).norm(), 1e-14) << "theta " << theta;
+  }
+}
+
+TEST(So3, ExpRotatesCounterClockwiseAboutItsAxis) {
+  // Hand-computed: a quarter turn about +z takes x to y (R, not Rᵀ, which would take x to −y);
+  // a quarter turn about +x takes y to z.
+  const Eigen::Matrix3d Rz = so3_exp(Eigen::Vector3d(0, 0, M_PI / 2));
+  EXPECT_LT((Rz * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitY()).norm(), 1e-15);
+  EXPECT_LT((Rz * Eigen::Vector3d::UnitY() + Eigen::Vector3d::UnitX()).norm(), 1e-15);
+  const Eigen::Matrix3d Rx = so3_exp(Eigen::Vector3d(M_PI / 2, 0, 0));
+  EXPECT_LT((Rx * Eigen::Vector3d::UnitY() - Eigen::Vector3d::UnitZ()).norm(), 1e-15);
+  EXPECT_EQ(so3_exp(Eigen::Vector3d::Zero()), Eigen::Matrix3d::Identity());
+}
+
+TEST(TestRobots, CoverEveryBuiltinRobot) {
+  // The FD and KDL tests loop over all_test_robots(): it must hold the committed robots.
+  std::vector<std::string> labels;
+  for (const test::RobotUnderTest& robot : test::all_test_robots()) labels.push_back(robot.label);
+  for (const char* name : {"allegro_rh", "barrett_bh280", "fr3_allegro_rh"}) {
+    EXPECT_NE(std::find(labels.begin(), labels.end(), name), labels.end()) << name;
+  }
+}
 
 TEST(So3, LeftJacobianMatchesFiniteDifferencesOfExp) {
   // exp([ω + h e_k]×) exp([ω]×)ᵀ ≈ exp([h J_l e_k]×), so its skew part / h is column k of J_l.
