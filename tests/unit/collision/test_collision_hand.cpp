@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -43,7 +44,8 @@ TEST_P(HandCollision, GradientsMatchCentralDifferences) {
   std::mt19937 rng(7 + static_cast<unsigned>(GetParam()));
   std::uniform_real_distribution<double> offset(-0.004, 0.008);
   const double h = 1e-5;
-  int compared = 0, candidates = 0, self_compared = 0;
+  int compared = 0, candidates = 0, self_compared = 0, overlapping_rows = 0;
+  double worst_apart = 0.0, worst_overlap = 0.0;
   for (int trial = 0; trial < 8; ++trial) {
     const Eigen::VectorXd q = test::configuration_near_object(*robot, *c.object, kin, rng,
                                                               trial % 4, offset(rng));
@@ -59,40 +61,63 @@ TEST_P(HandCollision, GradientsMatchCentralDifferences) {
       g_minus.col(j) = test::constraint_values(evaluator, kin, qm);
     }
     for (int k = 0; k < g0.size(); ++k) {
-      if (!witnesses[static_cast<size_t>(k)].active) {
-        EXPECT_EQ(dg.row(k).norm(), 0.0);
-        continue;
-      }
+      // Every row is compared, whatever the implementation's witness says: a pair it wrongly
+      // calls inactive (zero gradient) while g moves is caught by the differences.
+      const double phi = witnesses[static_cast<size_t>(k)].distance;
+      const bool overlapping = phi < 0.0;
+      // Deep overlaps (beyond what a refinement ever starts from) only need a push-out.
+      if (phi < -0.01) continue;
+      Eigen::RowVectorXd fd_row(robot->nq());
+      std::vector<bool> smooth(static_cast<size_t>(robot->nq()), false);
       for (int j = 0; j < robot->nq(); ++j) {
         ++candidates;
         const double forward = (g_plus(k, j) - g0[k]) / h;
         const double backward = (g0[k] - g_minus(k, j)) / h;
+        fd_row[j] = 0.5 * (forward + backward);
         // A switch of the witness feature (or of the deciding shape) makes a kink.
-        if (std::abs(forward - backward) > 1e-3 * std::max(1.0, std::abs(forward))) continue;
+        smooth[static_cast<size_t>(j)] = std::abs(forward - backward) <= 1e-3 * std::max(1.0, std::abs(forward));
+      }
+      const std::string where = c.name + " trial " + std::to_string(trial) + " pair " + std::to_string(k) + " (" +
+                                to_string(scene->pairs()[static_cast<size_t>(k)].kind) + ") phi " + std::to_string(phi);
+      if (!witnesses[static_cast<size_t>(k)].active) {
+        EXPECT_EQ(dg.row(k).norm(), 0.0) << where;
+      }
+      if (overlapping) {
+        // Overlapping, the value is FCL collide()'s depth (MPR / dedicated routines) or the
+        // sampled SDF estimate, whose normals are accurate to ~2e-3 only: the gradient must be
+        // the push-out direction — the analytic row within 25 % of the differenced one over the
+        // smooth coordinates (measured: at most 9 %; a zero or sign-flipped gradient is 100 %
+        // or 200 % off).
+        Eigen::RowVectorXd a_smooth = dg.row(k), f_smooth = fd_row;
+        for (int j = 0; j < robot->nq(); ++j) {
+          if (!smooth[static_cast<size_t>(j)]) a_smooth[j] = f_smooth[j] = 0.0;
+        }
+        if (f_smooth.norm() < 1e-6) continue;  // nothing moves it here
+        compared += static_cast<int>(std::count(smooth.begin(), smooth.end(), true));
+        ++overlapping_rows;
+        worst_overlap = std::max(worst_overlap, (a_smooth - f_smooth).norm() / f_smooth.norm());
+        EXPECT_LE((a_smooth - f_smooth).norm(), 0.25 * f_smooth.norm()) << where;
+        continue;
+      }
+      for (int j = 0; j < robot->nq(); ++j) {
+        if (!smooth[static_cast<size_t>(j)]) continue;
         ++compared;
         if (scene->pairs()[static_cast<size_t>(k)].kind == PairKind::kSelf) ++self_compared;
-        const double central = 0.5 * (forward + backward);
-        // Apart, the value is an exact distance and its gradient exact. Overlapping, the value
-        // is FCL collide()'s depth (MPR / dedicated routines) or the sampled SDF estimate,
-        // whose normals are accurate to ~2e-3 only: a push-out direction, checked loosely.
-        const double phi = witnesses[static_cast<size_t>(k)].distance;
-        const bool overlapping = phi < 0.0;
-        // Deep overlaps (beyond what a refinement ever starts from) only need a push-out.
-        if (phi < -0.01) continue;
-        const double tolerance = (overlapping ? 3e-2 : 1e-3) * std::max(1.0, std::abs(central));
-        EXPECT_NEAR(dg(k, j), central, tolerance)
-            << c.name << " trial " << trial << " pair " << k << " ("
-            << to_string(scene->pairs()[static_cast<size_t>(k)].kind) << ") coordinate " << j
-            << " phi " << witnesses[static_cast<size_t>(k)].distance;
+        // Apart, the value is an exact distance and its gradient exact: errors are ~1e-8 but for
+        // GJK's ~3e-6 on pairs a few micrometres apart.
+        worst_apart = std::max(worst_apart, std::abs(dg(k, j) - fd_row[j]));
+        EXPECT_NEAR(dg(k, j), fd_row[j], 1e-5 + 1e-4 * std::abs(fd_row[j])) << where << " coordinate " << j;
       }
     }
   }
   // The comparisons must not be vacuous.
   EXPECT_GT(compared, candidates / 2) << c.name;
   EXPECT_GT(compared, 100) << c.name;
+  EXPECT_GT(overlapping_rows, 0) << c.name;
   RecordProperty("compared", compared);
-  std::printf("%s: %d of %d gradient entries compared (%d self)\n", c.name.c_str(), compared,
-              candidates, self_compared);
+  std::printf("%s: %d of %d gradient entries compared (%d self, %d overlapping rows); worst error apart %.2e, "
+              "overlapping %.3f relative\n",
+              c.name.c_str(), compared, candidates, self_compared, overlapping_rows, worst_apart, worst_overlap);
 }
 
 TEST_P(HandCollision, ExactSignedDistancesAgreeWithBruteForce) {
