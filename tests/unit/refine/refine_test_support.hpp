@@ -21,6 +21,8 @@ namespace frogger::test {
 inline RobotModelPtr robot_named(const std::string& name) {
   static const RobotModelPtr allegro = load_builtin_robot("allegro_rh");
   if (name == "allegro_rh") return allegro;
+  static const RobotModelPtr barrett = load_builtin_robot("barrett_bh280");
+  if (name == "barrett_bh280") return barrett;
   static const RobotModelPtr arm = load_builtin_robot("fr3_allegro_rh");
   return arm;
 }
