@@ -171,9 +171,15 @@ TEST(FroggerBench, BothMethodsOnOneObjectWriteTheSummarySchema) {
     SCOPED_TRACE(method);
     const nlohmann::json& summary = doc["summary"][method];
     EXPECT_EQ(summary["trials"], 2);
-    const double fraction = summary["converged_fraction"].get<double>();
-    EXPECT_GE(fraction, 0.0);
-    EXPECT_LE(fraction, 1.0);
+    // The fraction is the share of this method's trials that converged, trial by trial.
+    int trials = 0, converged = 0;
+    for (const nlohmann::json& trial : doc["trials"]) {
+      if (trial["method"] != method) continue;
+      ++trials;
+      converged += trial["converged"].get<bool>() ? 1 : 0;
+    }
+    EXPECT_EQ(trials, 2);
+    EXPECT_DOUBLE_EQ(summary["converged_fraction"].get<double>(), static_cast<double>(converged) / trials);
     for (const char* key : {"time_per_solve_s", "num_solves", "total_time_s", "l_norm", "eps"}) {
       for (const char* stat : {"median", "q1", "q3"}) EXPECT_TRUE(summary[key].contains(stat)) << key << stat;
     }
@@ -186,6 +192,8 @@ TEST(FroggerBench, BothMethodsOnOneObjectWriteTheSummarySchema) {
       EXPECT_TRUE(trial.contains(key)) << key;
     }
     EXPECT_EQ(trial["converged"].get<bool>(), within_default_tolerances(trial["violations"]));
+    EXPECT_LE(trial["num_solves"].get<int>(), 4);  // --max-solves
+    EXPECT_EQ(trial["solve_times_s"].size(), trial["num_solves"].get<std::size_t>());
   }
   fs::remove(json_path);
 }

@@ -221,7 +221,8 @@ TEST(RobotInputErrors, CorruptedUrdfsNeverCrash) {
   const std::string alphabet = "<>/=\" abcxyz01-.9e\n\x01\xff";
   for (int trial = 0; trial < 300; ++trial) {
     std::string text = original;
-    switch (trial % 3) {
+    const int kind = trial % 3;
+    switch (kind) {
       case 0: {
         const int flips = 1 + static_cast<int>(rng() % 3);
         for (int f = 0; f < flips; ++f) text[rng() % text.size()] = alphabet[rng() % alphabet.size()];
@@ -236,10 +237,23 @@ TEST(RobotInputErrors, CorruptedUrdfsNeverCrash) {
         break;
       }
     }
+    SCOPED_TRACE("trial " + std::to_string(trial) + (kind == 0 ? " (byte flips)" : kind == 1 ? " (truncation)" : " (attribute deleted)"));
     try {
       const RobotModelPtr model = RobotModel::from_strings(text, spec, resolve_test_mesh, "fuzz.urdf");
+      // A file cut before its closing </robot> is not XML: it must be rejected.
+      EXPECT_FALSE(kind == 1 && text.find("</robot>") == std::string::npos) << "a truncated URDF was accepted";
+      // An accepted model passes the invariants every model has.
+      EXPECT_EQ(static_cast<int>(model->coordinate_names().size()), model->nq());
+      EXPECT_TRUE((model->q_lower().array() <= model->q_upper().array()).all());
+      EXPECT_TRUE((model->nominal_q().array() >= model->q_lower().array()).all());
+      EXPECT_TRUE((model->nominal_q().array() <= model->q_upper().array()).all());
+      EXPECT_FALSE(model->fingertips().empty());
       KinematicsData data(*model);
       forward_kinematics(*model, data, model->nominal_q());
+      for (int l = 0; l < static_cast<int>(model->links().size()); ++l) {
+        EXPECT_TRUE(data.X_WL(l).matrix().allFinite()) << model->links()[static_cast<size_t>(l)].name;
+        EXPECT_LT((data.X_WL(l).linear().transpose() * data.X_WL(l).linear() - Eigen::Matrix3d::Identity()).norm(), 1e-9);
+      }
       Eigen::Matrix3Xd J(3, model->nq());
       for (const Fingertip& tip : model->fingertips()) {
         point_jacobian(*model, data, tip.link, tip.p_LC, J);
@@ -249,10 +263,13 @@ TEST(RobotInputErrors, CorruptedUrdfsNeverCrash) {
     } catch (const InputError& e) {
       EXPECT_THAT(e.what(), HasSubstr("fuzz.urdf"));
       ++rejected;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "not an InputError: " << e.what();
     }
   }
-  EXPECT_EQ(loaded + rejected, 300);
-  EXPECT_GT(rejected, 100);  // most corruptions must be caught, not silently accepted
+  // Both outcomes occur: the corpus reaches the accepting and the rejecting paths.
+  EXPECT_GT(loaded, 0);
+  EXPECT_GT(rejected, 100);
 }
 
 }  // namespace
