@@ -28,7 +28,7 @@ endif()
 
 # The `frogger simulate` / `frogger render` commands, on the real executable.
 if(TARGET frogger_sim_render AND TARGET frogger)
-  frogger_add_test(test_sim_cli SOURCES test_sim_cli.cpp LIBS nlohmann_json::nlohmann_json LABELS integration)
+  frogger_add_test(test_sim_cli SOURCES test_sim_cli.cpp LIBS nlohmann_json::nlohmann_json Eigen3::Eigen LABELS integration)
   target_compile_definitions(test_sim_cli PRIVATE FROGGER_CLI_BINARY="$<TARGET_FILE:frogger>")
   add_dependencies(test_sim_cli frogger)
 endif()
