@@ -2,7 +2,12 @@
 # bookworm-slim with only the shared libraries the binaries link.
 #
 #   docker build -f deploy/Dockerfile -t frogger-server .          (from the repository root)
-#   docker run --rm -p 50051:50051 -p 9464:9464 frogger-server
+#   docker run --rm --read-only --cap-drop ALL --security-opt no-new-privileges \
+#     -e FROGGER_AUTH_TOKEN="$(openssl rand -hex 32)" -p 50051:50051 -p 9464:9464 frogger-server
+#
+# The runtime image runs as the unprivileged user 10001 and needs no writable file system
+# (read-only root works as is). TLS: mount the files and add --tls-cert/--tls-key (see
+# deploy/docker-compose.yml and deploy/k8s/README.md).
 #
 # tests/unit/deploy checks that every package installed here exists in bookworm and that the
 # runtime stage lists the package of every shared library frogger-server links.
@@ -77,7 +82,8 @@ HEALTHCHECK --interval=10s --timeout=3s --start-period=20s --retries=3 \
     CMD ["frogger", "health", "--server", "127.0.0.1:50051"]
 
 ENTRYPOINT ["frogger-server"]
-# Inside a container listen on every interface (the default is loopback only).
+# Inside a container listen on every interface (the default is loopback only). Without
+# FROGGER_AUTH_TOKEN the server logs a warning that anyone reaching the port may use it.
 CMD ["--address", "0.0.0.0:50051", "--metrics-address", "0.0.0.0:9464"]
 
 # ---------------------------------------------------------------------------------------------

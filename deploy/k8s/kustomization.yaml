@@ -5,3 +5,4 @@ resources:
   - deployment.yaml
   - service.yaml
   - hpa.yaml
+  - networkpolicy.yaml

@@ -1,15 +1,24 @@
 """Checks of deploy/ that need no Docker engine or cluster (run by ctest, see CMakeLists.txt):
 
   dockerfile           the Dockerfile's shape: bookworm stages, a runtime stage that copies
-                       the build, runs as non-root, exposes both ports, has a HEALTHCHECK
+                       the build, runs as a numeric non-root user, exposes both ports, has a
+                       HEALTHCHECK, declares no VOLUME (the root file system can be read-only)
   compose              `docker-compose config` accepts deploy/docker-compose.yml, with the
-                       settings it documents (replicas, ports, profiles) applied
+                       settings it documents (replicas, ports, profiles) applied; every
+                       container non-root, read-only root, no capabilities, no new
+                       privileges; the token from the environment; a grace period longer
+                       than the server's drain; the comments say how to turn on TLS
   packages             every package the Dockerfile (and install-deps.sh, its build stage)
                        installs exists in this machine's Debian bookworm archive
   libraries BINARY...  the Dockerfile's runtime stage installs the package of every shared
                        library the binaries link: directly needed ones explicitly, the rest
                        through those packages' dependencies
-  k8s                  the Kubernetes manifests have what the deployment relies on
+  k8s                  the Kubernetes manifests have what the deployment relies on, and the
+                       hardened defaults: runAsNonRoot, readOnlyRootFilesystem, no privilege
+                       escalation, capabilities drop ALL, automountServiceAccountToken false,
+                       the token from a Secret (secretKeyRef), a NetworkPolicy for the pods,
+                       readiness on the frogger.v1.GraspService health, a grace period longer
+                       than the drain; README.md says how to turn on TLS and the token
 
 Exit status: 0 passed, 1 failed (with the reasons), 77 skipped (a tool is missing).
 """
@@ -217,6 +226,37 @@ def check_libraries(binaries: List[str]) -> None:
         raise CheckFailed("\n".join(problems))
 
 
+# The server's defaults (server/server_config.hpp): how long a stop takes at most.
+DEFAULT_DRAIN_SECONDS = 5.0
+DEFAULT_DRAIN_TIMEOUT = 20.0
+
+
+def flag_value(args: List[str], name: str, default: float) -> float:
+    """The value of --name=VALUE (or --name VALUE) in a container's arguments."""
+    for i, arg in enumerate(args):
+        if arg.startswith(f"--{name}="):
+            return float(arg.split("=", 1)[1])
+        if arg == f"--{name}" and i + 1 < len(args):
+            return float(args[i + 1])
+    return default
+
+
+def longest_stop(args: List[str]) -> float:
+    """Seconds from SIGTERM to exit at most: the drain period plus the shutdown timeout."""
+    return (flag_value(args, "drain-seconds", DEFAULT_DRAIN_SECONDS) +
+            flag_value(args, "drain-timeout", DEFAULT_DRAIN_TIMEOUT))
+
+
+def compose_seconds(text) -> float:
+    """A compose duration ("30s", "1m30s", or a number of seconds)."""
+    if isinstance(text, (int, float)):
+        return float(text)
+    total = 0.0
+    for amount, unit in re.findall(r"([0-9.]+)(h|m|s|ms|us)", str(text)):
+        total += float(amount) * {"h": 3600, "m": 60, "s": 1, "ms": 1e-3, "us": 1e-6}[unit]
+    return total
+
+
 def port_mapping(port) -> tuple:
     """(host_ip, published, target) of a compose port in long or short syntax."""
     if isinstance(port, dict):
@@ -239,6 +279,12 @@ def check_dockerfile() -> None:
     users = [i.split()[1] for i in runtime if i.startswith("USER ")]
     if not users or users[-1].split(":")[0] in ("root", "0"):
         problems.append("the runtime stage must run as a non-root USER")
+    elif not users[-1].split(":")[0].isdigit():
+        # Kubernetes' runAsNonRoot can only verify a numeric user.
+        problems.append(f"the runtime USER must be numeric (uid[:gid]), got {users[-1]}")
+    if any(i.startswith("VOLUME ") for i in runtime):
+        problems.append("the runtime stage must declare no VOLUME (it writes nothing, so the "
+                        "root file system can be read-only)")
     exposed = {p for i in runtime if i.startswith("EXPOSE ") for p in i.split()[1:]}
     if not {"50051", "9464"} <= exposed:
         problems.append(f"EXPOSE 50051 (gRPC) and 9464 (metrics), got {sorted(exposed)}")
@@ -249,7 +295,8 @@ def check_dockerfile() -> None:
         problems.append("the runtime stage must not install -dev packages")
     if problems:
         raise CheckFailed("Dockerfile: " + "; ".join(problems))
-    print(f"Dockerfile: {len(stages)} stages on bookworm, non-root runtime, ports, healthcheck")
+    print(f"Dockerfile: {len(stages)} stages on bookworm, numeric non-root runtime user, no "
+          "volumes, ports, healthcheck")
 
 
 def check_compose() -> None:
@@ -298,7 +345,25 @@ def check_compose() -> None:
            "the pipeline waits for a healthy server")
     expect("dns:///frogger:50051" in pipeline["command"],
            "the pipeline balances over every replica (dns:///frogger:50051)")
-    print("docker-compose.yml: valid, defaults and overrides as documented")
+
+    for name, service in default["services"].items():
+        user = str(service.get("user", "")).split(":")[0]
+        expect(user.isdigit() and user != "0", f"{name}: must run as a numeric non-root user")
+        expect(service.get("read_only") is True, f"{name}: read_only: true (read-only root)")
+        expect(service.get("cap_drop") == ["ALL"], f"{name}: cap_drop: [ALL]")
+        expect("no-new-privileges:true" in service.get("security_opt", []),
+               f"{name}: security_opt no-new-privileges:true")
+        expect("FROGGER_AUTH_TOKEN" in service.get("environment", {}),
+               f"{name}: the token comes from FROGGER_AUTH_TOKEN")
+    expect(any(str(t).startswith("/tmp") for t in server.get("tmpfs", [])),
+           "the server gets a tmpfs /tmp (its root file system is read-only)")
+    expect(compose_seconds(server.get("stop_grace_period", "10s")) >
+           longest_stop(server.get("command", [])),
+           "stop_grace_period must exceed --drain-seconds + --drain-timeout")
+    with open(compose, encoding="utf-8") as file:
+        text = file.read()
+    expect("--tls-cert" in text and "--tls-key" in text, "the comments say how to turn on TLS")
+    print("docker-compose.yml: valid, defaults and overrides as documented, hardened")
 
 
 def check_k8s() -> None:
@@ -341,6 +406,31 @@ def check_k8s() -> None:
     for part in ("requests", "limits"):
         expect({"cpu", "memory"} <= set(resources.get(part, {})), f"resources.{part}")
     expect(pod["spec"]["securityContext"].get("runAsNonRoot") is True, "runs as non-root")
+    expect(pod["spec"].get("automountServiceAccountToken") is False,
+           "automountServiceAccountToken: false (the server never calls the Kubernetes API)")
+    hardening = container.get("securityContext", {})
+    expect(hardening.get("runAsNonRoot") is True, "the container runs as non-root")
+    expect(hardening.get("readOnlyRootFilesystem") is True, "readOnlyRootFilesystem: true")
+    expect(hardening.get("allowPrivilegeEscalation") is False, "allowPrivilegeEscalation: false")
+    expect(hardening.get("capabilities", {}).get("drop") == ["ALL"], "capabilities drop ALL")
+    token = [e for e in container.get("env", []) if e.get("name") == "FROGGER_AUTH_TOKEN"]
+    expect(len(token) == 1 and "secretKeyRef" in token[0].get("valueFrom", {}),
+           "FROGGER_AUTH_TOKEN must come from a Secret (valueFrom.secretKeyRef)")
+    expect(not any("--auth-token" in arg for arg in container["args"]),
+           "no token on the command line (visible in the pod spec and ps)")
+    expect(container["readinessProbe"]["grpc"].get("service") == "frogger.v1.GraspService",
+           "readiness asks the frogger.v1.GraspService health (NOT_SERVING when overloaded)")
+    expect(pod["spec"].get("terminationGracePeriodSeconds", 30) > longest_stop(container["args"]),
+           "terminationGracePeriodSeconds must exceed --drain-seconds + --drain-timeout")
+    expect("NetworkPolicy" in documents, "no NetworkPolicy")
+    policy = documents["NetworkPolicy"]["spec"]
+    expect(policy["podSelector"].get("matchLabels", {}).items() <= labels.items(),
+           "the NetworkPolicy selects the frogger pods")
+    expect("Ingress" in policy.get("policyTypes", []) and policy.get("ingress"),
+           "the NetworkPolicy restricts ingress")
+    allowed = {p["port"] for rule in policy["ingress"] for p in rule.get("ports", [])}
+    expect(allowed <= {ports["grpc"], ports["metrics"]},
+           f"the NetworkPolicy admits only the grpc and metrics ports, got {sorted(allowed)}")
 
     service = documents["Service"]
     expect(service["metadata"]["name"] == "frogger-headless", "Service named frogger-headless")
@@ -357,7 +447,12 @@ def check_k8s() -> None:
            "the HPA scales on CPU")
     expect(1 <= hpa["spec"]["minReplicas"] <= hpa["spec"]["maxReplicas"], "replica bounds")
     with open(os.path.join(folder, "README.md"), encoding="utf-8") as file:
-        expect("dns:///frogger-headless:50051" in file.read(), "README names the client target")
+        readme = file.read()
+    expect("dns:///frogger-headless:50051" in readme, "README names the client target")
+    expect("--tls-cert" in readme and "kubectl create secret tls" in readme,
+           "README says how to turn on TLS")
+    expect("kubectl create secret generic frogger-auth" in readme,
+           "README says how to create the token Secret")
     print(f"deploy/k8s: {len(documents)} manifests consistent")
 
 
