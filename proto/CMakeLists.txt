@@ -5,6 +5,25 @@ find_package(gRPC CONFIG REQUIRED)
 
 set(frogger_proto_file ${CMAKE_CURRENT_SOURCE_DIR}/frogger/v1/frogger.proto)
 set(frogger_proto_out ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# google.rpc.Status / BadRequest / RetryInfo, the error details in grpc-status-details-bin
+# (minimal wire-compatible copies: Debian ships no C++ googleapis protos, see google/rpc/).
+set(frogger_rpc_status_files ${CMAKE_CURRENT_SOURCE_DIR}/google/rpc/status.proto
+                             ${CMAKE_CURRENT_SOURCE_DIR}/google/rpc/error_details.proto)
+set(frogger_rpc_status_sources
+  ${frogger_proto_out}/google/rpc/status.pb.cc
+  ${frogger_proto_out}/google/rpc/status.pb.h
+  ${frogger_proto_out}/google/rpc/error_details.pb.cc
+  ${frogger_proto_out}/google/rpc/error_details.pb.h)
+add_custom_command(
+  OUTPUT ${frogger_rpc_status_sources}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${frogger_proto_out}
+  COMMAND protobuf::protoc
+    --proto_path=${CMAKE_CURRENT_SOURCE_DIR}
+    --cpp_out=${frogger_proto_out}
+    ${frogger_rpc_status_files}
+  DEPENDS ${frogger_rpc_status_files} protobuf::protoc
+  COMMENT "Generating C++ code from google/rpc/status.proto and error_details.proto"
+  VERBATIM)
 set(frogger_proto_sources
   ${frogger_proto_out}/frogger/v1/frogger.pb.cc
   ${frogger_proto_out}/frogger/v1/frogger.pb.h
@@ -24,7 +43,8 @@ add_custom_command(
   COMMENT "Generating C++ and gRPC code from frogger/v1/frogger.proto"
   VERBATIM)
 
-add_library(frogger_proto STATIC ${frogger_proto_sources} frogger/v1/status_code_name.cc)
+add_library(frogger_proto STATIC ${frogger_proto_sources} ${frogger_rpc_status_sources}
+                                 frogger/v1/status_code_name.cc)
 # Generated code is not ours to lint: SYSTEM keeps its warnings out of -Werror builds.
 target_include_directories(frogger_proto SYSTEM PUBLIC $<BUILD_INTERFACE:${frogger_proto_out}>
                                                         $<INSTALL_INTERFACE:include>)
@@ -39,3 +59,4 @@ install(FILES ${frogger_proto_out}/frogger/v1/frogger.pb.h ${frogger_proto_out}/
 
 # The .proto itself ships with the package, for clients in other languages.
 install(FILES ${frogger_proto_file} DESTINATION share/frogger/proto/frogger/v1)
+install(FILES ${frogger_rpc_status_files} DESTINATION share/frogger/proto/google/rpc)

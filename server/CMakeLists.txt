@@ -16,6 +16,7 @@ add_library(frogger_server_core STATIC
   content_hash.cpp
   engine_candidate_solver.cpp
   engine_result_conversion.cpp
+  error_details.cpp
   grasp_server.cpp
   grasp_service.cpp
   grasp_simulator.cpp

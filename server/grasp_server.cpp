@@ -1,16 +1,21 @@
 #include "grasp_server.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
+#include <grpc/impl/codegen/grpc_types.h>
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/health_check_service_interface.h>
+#include <grpcpp/resource_quota.h>
 #include <grpcpp/security/server_credentials.h>
 #include <grpcpp/server.h>
 #include <grpcpp/server_builder.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 
+#include "bearer_auth.hpp"
 #include "grasp_service.hpp"
 #include "metrics_endpoint.hpp"
 #include "object/builtin_objects.hpp"
@@ -28,12 +33,17 @@ std::string read_file(const std::string& path, const std::string& what) {
   return text.str();
 }
 
-std::shared_ptr<grpc::ServerCredentials> make_credentials(const ServerConfig& config) {
-  if (config.tls_cert.empty()) return grpc::InsecureServerCredentials();
+// TLS credentials when configured, nullptr for plaintext.
+std::shared_ptr<grpc::ServerCredentials> make_tls_credentials(const ServerConfig& config) {
+  if (config.tls_cert.empty()) return nullptr;
   grpc::SslServerCredentialsOptions options;
   options.pem_key_cert_pairs.push_back(
       {read_file(config.tls_key, "tls-key"), read_file(config.tls_cert, "tls-cert")});
   return grpc::SslServerCredentials(options);
+}
+
+bool binds_every_interface(const std::string& host) {
+  return host == "0.0.0.0" || host == "::" || host == "*" || host == "[::]";
 }
 
 }  // namespace
@@ -55,7 +65,7 @@ GraspServer::GraspServer(ServerConfig config, std::shared_ptr<CandidateSolver> s
   registry_ = std::make_shared<ModelRegistry>(config_.cache_mb * 1024 * 1024);
   pool_ = std::make_shared<WorkerPool>(config_.threads, config_.queue_limit);
   metrics_ = std::make_shared<ServerMetrics>();
-  metrics_->set_runtime_sampler([registry = registry_, pool = pool_] {
+  metrics_->set_runtime_sampler([this, registry = registry_, pool = pool_] {
     RuntimeSnapshot snapshot;
     snapshot.queue_depth = pool->queued();
     snapshot.queue_limit = pool->queue_limit();
@@ -70,6 +80,9 @@ GraspServer::GraspServer(ServerConfig config, std::shared_ptr<CandidateSolver> s
     snapshot.cache_hits = stats.hits;
     snapshot.cache_misses = stats.misses;
     snapshot.cache_evictions = stats.evictions;
+    snapshot.auth_rejections = auth_processor_ ? auth_processor_->rejected() : 0;
+    snapshot.overloaded = overloaded_.load();
+    snapshot.draining = draining_flag_.load();
     return snapshot;
   });
 }
@@ -107,7 +120,6 @@ void GraspServer::start() {
   context.solver = solver_;
   context.metrics = metrics_;
   context.logger = logger_;
-  context.auth_token = config_.auth_token;
   service_ = std::make_unique<GraspService>(std::move(context));
 
   // Both are process-wide switches of gRPC that only affect servers built afterwards.
@@ -115,10 +127,31 @@ void GraspServer::start() {
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
 
   grpc::ServerBuilder builder;
-  builder.AddListeningPort(config_.address, make_credentials(config_), &port_);
+  // The token is checked in the transport, before a request message is parsed (bearer_auth.hpp).
+  if (!config_.auth_token.empty()) {
+    auth_processor_ = std::make_shared<BearerAuthProcessor>(config_.auth_token);
+  }
+  builder.AddListeningPort(config_.address,
+                           make_server_credentials(make_tls_credentials(config_), auth_processor_),
+                           &port_);
   const int max_bytes = static_cast<int>(config_.max_message_mb * 1024 * 1024);
   builder.SetMaxReceiveMessageSize(max_bytes);
   builder.SetMaxSendMessageSize(max_bytes);
+  // Bounded threads and streams, so that a flood of calls or streams cannot exhaust the
+  // process: gRPC answers a call it has no thread for RESOURCE_EXHAUSTED without running a
+  // handler, and a connection opening more streams than the limit is made to wait (HTTP/2
+  // SETTINGS_MAX_CONCURRENT_STREAMS). A RefineStream holds two threads (reader and writer, the
+  // writer is not counted by the quota); the worker pool is separate.
+  grpc::ResourceQuota quota("frogger-server");
+  quota.SetMaxThreads(static_cast<int>(config_.max_rpc_threads));
+  builder.SetResourceQuota(quota);
+  // A fixed, small number of polling threads (gRPC's default is a completion queue per core,
+  // each with its pollers, taken from the same quota).
+  builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::NUM_CQS, 2);
+  builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MIN_POLLERS, 1);
+  builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MAX_POLLERS, 2);
+  builder.AddChannelArgument(GRPC_ARG_MAX_CONCURRENT_STREAMS,
+                             static_cast<int>(config_.max_concurrent_streams));
   builder.RegisterService(service_.get());
   grpc_server_ = builder.BuildAndStart();
   if (!grpc_server_ || port_ == 0) {
@@ -127,11 +160,28 @@ void GraspServer::start() {
                              "' (address in use or not local?)");
   }
   grpc_server_->GetHealthCheckService()->SetServingStatus(true);
+  grpc_server_->GetHealthCheckService()->SetServingStatus(kGraspServiceName, true);
+  watcher_ = std::thread([this] { watch_overload(); });
 
   if (config_.metrics_address != "off") {
     const HostPort metrics = split_host_port(config_.metrics_address, "metrics-address");
-    metrics_endpoint_ = std::make_unique<MetricsEndpoint>(metrics.host, metrics.port, *metrics_);
-    logger_->info("metrics on http://{}:{}/metrics", metrics.host, metrics_endpoint_->port());
+    metrics_endpoint_ = std::make_unique<MetricsEndpoint>(metrics.host, metrics.port, *metrics_,
+                                                          config_.metrics_token);
+    logger_->info("metrics on http://{}:{}/metrics{}", metrics.host, metrics_endpoint_->port(),
+                  config_.metrics_token.empty() ? "" : " (bearer token required)");
+    if (config_.metrics_token.empty() && binds_every_interface(metrics.host)) {
+      logger_->warn("the metrics endpoint listens on every interface ({}) without a token: "
+                    "anyone who can reach it reads the server's metrics (set "
+                    "--metrics-token / FROGGER_METRICS_TOKEN, or bind it to loopback)",
+                    config_.metrics_address);
+    }
+  }
+  if (config_.auth_token.empty() &&
+      binds_every_interface(split_host_port(config_.address, "address").host)) {
+    logger_->warn("listening on every interface ({}) without a bearer token: anyone who can reach "
+                  "the port can register models and use the workers (set --auth-token / "
+                  "FROGGER_AUTH_TOKEN{})",
+                  config_.address, config_.tls_cert.empty() ? ", and --tls-cert/--tls-key" : "");
   }
   logger_->info("listening on {} ({}, {} worker threads, queue limit {}, cache {} MiB{})",
                 target(), config_.tls_cert.empty() ? "plaintext" : "TLS", config_.threads,
@@ -149,12 +199,53 @@ int GraspServer::metrics_port() const {
   return metrics_endpoint_ ? metrics_endpoint_->port() : 0;
 }
 
+void GraspServer::watch_overload() {
+  const auto limit = static_cast<double>(pool_->queue_limit());
+  const auto high = static_cast<std::size_t>(std::max(1.0, std::ceil(kOverloadHighWater * limit)));
+  const auto low = static_cast<std::size_t>(std::floor(kOverloadLowWater * limit));
+  std::unique_lock lock(watcher_mutex_);
+  while (!watcher_wake_.wait_for(lock, std::chrono::milliseconds(50), [this] { return watcher_stop_; })) {
+    const std::size_t queued = pool_->queued();
+    const bool was = overloaded_.load();
+    const bool now = was ? queued > low : queued >= high;
+    if (now == was) continue;
+    overloaded_ = now;
+    std::lock_guard health(health_mutex_);
+    if (draining_) continue;  // the health service was shut down: NOT_SERVING for good
+    grpc_server_->GetHealthCheckService()->SetServingStatus(kGraspServiceName, !now);
+    if (now) {
+      logger_->warn("overloaded: {} of {} candidates queued; health of {} is NOT_SERVING until "
+                    "the queue is below {}", queued, pool_->queue_limit(), kGraspServiceName, low);
+    } else {
+      logger_->info("no longer overloaded ({} queued): {} is SERVING again", queued,
+                    kGraspServiceName);
+    }
+  }
+}
+
+void GraspServer::begin_drain() {
+  std::lock_guard lock(health_mutex_);
+  if (draining_ || !grpc_server_) return;
+  draining_ = true;
+  draining_flag_ = true;
+  // Every service NOT_SERVING, and later SetServingStatus calls are ignored.
+  grpc_server_->GetHealthCheckService()->Shutdown();
+}
+
 void GraspServer::shutdown(std::chrono::milliseconds drain) {
   if (shut_down_) return;
   shut_down_ = true;
+  if (watcher_.joinable()) {
+    {
+      std::lock_guard lock(watcher_mutex_);
+      watcher_stop_ = true;
+    }
+    watcher_wake_.notify_all();
+    watcher_.join();
+  }
   if (grpc_server_) {
+    begin_drain();
     logger_->info("shutting down: draining in-flight calls (up to {} ms)", drain.count());
-    grpc_server_->GetHealthCheckService()->SetServingStatus(false);
     grpc_server_->Shutdown(std::chrono::system_clock::now() + drain);
     grpc_server_->Wait();
   }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "common/error.hpp"
+#include "error_details.hpp"
 #include "frogger/v1/status_code_name.h"
 #include "grasp_simulator.hpp"
 #include "outcome_queue.hpp"
@@ -49,6 +50,12 @@ Clock::time_point steady_deadline(const grpc::ServerContext& context) {
   return Clock::now() + std::chrono::duration_cast<Clock::duration>(remaining);
 }
 
+// A registration whose client has gone (or the server's shutdown deadline cancelled it) does
+// not start building: at shutdown, queued registrations are dropped instead of delaying exit.
+grpc::Status cancelled_before_build() {
+  return {grpc::StatusCode::CANCELLED, "cancelled before the model was built"};
+}
+
 grpc::Status resource_exhausted(std::size_t wanted, const WorkerPool& pool) {
   return {grpc::StatusCode::RESOURCE_EXHAUSTED,
           "the work queue is full: " + std::to_string(wanted) + " candidate(s) do not fit (" +
@@ -74,7 +81,7 @@ struct GraspService::PreparedRequest {
 };
 
 GraspService::GraspService(ServiceContext context)
-    : ctx_(std::move(context)), auth_(ctx_.auth_token) {
+    : ctx_(std::move(context)) {
   if (ctx_.stream_window == 0) ctx_.stream_window = 4 * ctx_.pool->num_threads();
 }
 
@@ -90,21 +97,25 @@ grpc::Status GraspService::handle(const char* method, grpc::ServerContext* conte
   }
   context->AddInitialMetadata("x-request-id", log.request_id);
 
-  grpc::Status status = auth_.check(*context);
-  if (status.ok()) {
-    try {
-      status = body(log);
-    } catch (const RpcError& error) {
-      status = error.status;
-    } catch (const InputError& error) {
-      status = invalid_argument(error.what());
-    } catch (const std::exception& error) {
-      status = grpc::Status(grpc::StatusCode::INTERNAL, std::string("internal error: ") + error.what());
-    }
+  // The bearer token was checked by the transport before this call reached a handler
+  // (BearerAuthProcessor, see bearer_auth.hpp).
+  grpc::Status status;
+  try {
+    status = body(log);
+  } catch (const RpcError& error) {
+    status = error.status;
+  } catch (const InputError& error) {
+    status = invalid_argument(error.what());
+  } catch (const std::exception& error) {
+    status = grpc::Status(grpc::StatusCode::INTERNAL, std::string("internal error: ") + error.what());
   }
-  if (context->IsCancelled() && status.ok()) {
+  // A client that went away (or whose deadline passed) is CANCELLED, whatever the handler made
+  // of the failed writes; deadline errors the handler saw itself stay DEADLINE_EXCEEDED.
+  if (context->IsCancelled() && (status.ok() || status.error_code() == grpc::StatusCode::UNAVAILABLE)) {
     status = grpc::Status(grpc::StatusCode::CANCELLED, "cancelled by the client or its deadline");
   }
+  // google.rpc.BadRequest / RetryInfo in grpc-status-details-bin (message text unchanged).
+  status = with_error_details(status);
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   const char* code = status_code_name(status.error_code());
   ctx_.metrics->record_request(method, code, seconds);
@@ -246,6 +257,7 @@ grpc::Status GraspService::RegisterRobot(grpc::ServerContext* context,
                                          const v1::RegisterRobotRequest* request,
                                          v1::RegisterRobotResponse* response) {
   return handle("RegisterRobot", context, [&](RequestLog& log) {
+    if (context->IsCancelled()) return cancelled_before_build();
     const RobotSource source = to_robot_source(*request);
     const Registration<CachedRobot> registration = ctx_.registry->register_robot(source);
     log.robot_id = registration.entry.id;
@@ -260,6 +272,7 @@ grpc::Status GraspService::RegisterObject(grpc::ServerContext* context,
                                           const v1::RegisterObjectRequest* request,
                                           v1::RegisterObjectResponse* response) {
   return handle("RegisterObject", context, [&](RequestLog& log) {
+    if (context->IsCancelled()) return cancelled_before_build();
     const ObjectSource source = to_object_source(*request);
     const Registration<CachedObject> registration = ctx_.registry->register_object(source);
     log.object_id = registration.entry.id;
@@ -459,7 +472,7 @@ grpc::Status GraspService::RefineStream(
     if (context->IsCancelled()) {
       return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled by the client or its deadline");
     }
-    if (write_failed) return grpc::Status(grpc::StatusCode::UNAVAILABLE, "the client went away");
+    if (write_failed) return grpc::Status(grpc::StatusCode::CANCELLED, "the client went away");
     return grpc::Status::OK;
   });
 }
@@ -532,7 +545,7 @@ grpc::Status GraspService::Generate(grpc::ServerContext* context,
         response.mutable_result()->Swap(&outcome->result);
         if (!writer->Write(response)) {
           stop->request_stop();
-          return grpc::Status(grpc::StatusCode::UNAVAILABLE, "the client went away");
+          return grpc::Status(grpc::StatusCode::CANCELLED, "the client went away");
         }
         if (++found == request->num_grasps()) stop->request_stop();
       }

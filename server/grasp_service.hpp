@@ -1,5 +1,6 @@
 #pragma once
-// GraspService: the frogger.v1 gRPC service, a thin adapter: authenticate → validate → look up
+// GraspService: the frogger.v1 gRPC service, a thin adapter (authentication happens before, in
+// the transport: bearer_auth.hpp): validate → look up
 // cached models → split into per-candidate jobs on the worker pool → stream or collect the
 // outcomes. Every handler logs one line (request id, robot, object, candidates, status, time)
 // and records its metrics. Uses the synchronous gRPC API: a handler thread blocks on its own
@@ -12,7 +13,6 @@
 
 #include <spdlog/logger.h>
 
-#include "bearer_auth.hpp"
 #include "candidate_solver.hpp"
 #include "frogger/v1/frogger.grpc.pb.h"
 #include "model_registry.hpp"
@@ -28,7 +28,6 @@ struct ServiceContext {
   std::shared_ptr<CandidateSolver> solver;
   std::shared_ptr<ServerMetrics> metrics;
   std::shared_ptr<spdlog::logger> logger;
-  std::string auth_token;  ///< empty: no authentication
   /// Most unanswered candidates a RefineStream reads ahead; 0: 4 × worker threads.
   std::size_t stream_window = 0;
 };
@@ -85,7 +84,6 @@ class GraspService final : public frogger::v1::GraspService::Service {
                          google::protobuf::RepeatedPtrField<frogger::v1::GraspResult>* results);
 
   ServiceContext ctx_;
-  BearerAuth auth_;
   std::atomic<std::uint64_t> next_request_id_{1};
 };
 

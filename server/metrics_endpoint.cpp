@@ -5,13 +5,29 @@
 
 #include <httplib.h>
 
+#include "bearer_auth.hpp"
 #include "server_metrics.hpp"
 
 namespace frogger::server {
 
-MetricsEndpoint::MetricsEndpoint(const std::string& host, int port, const ServerMetrics& metrics)
+MetricsEndpoint::MetricsEndpoint(const std::string& host, int port, const ServerMetrics& metrics,
+                                 const std::string& token)
     : http_(std::make_unique<httplib::Server>()) {
-  http_->Get("/metrics", [&metrics](const httplib::Request&, httplib::Response& response) {
+  http_->Get("/metrics", [&metrics, auth = BearerAuth(token)](const httplib::Request& request,
+                                                              httplib::Response& response) {
+    if (auth.enabled()) {
+      // httplib compares header names case-insensitively.
+      const grpc::Status status =
+          request.has_header("Authorization")
+              ? auth.check(request.get_header_value("Authorization"))
+              : auth.check(std::nullopt);
+      if (!status.ok()) {
+        response.status = 401;
+        response.set_header("WWW-Authenticate", "Bearer realm=\"frogger-metrics\"");
+        response.set_content(status.error_message() + "\n", "text/plain; charset=utf-8");
+        return;
+      }
+    }
     response.set_content(metrics.render_prometheus(), "text/plain; version=0.0.4; charset=utf-8");
   });
   port_ = port == 0 ? http_->bind_to_any_port(host) : (http_->bind_to_port(host, port) ? port : -1);

@@ -1,6 +1,8 @@
 #pragma once
 // MetricsEndpoint: serves ServerMetrics as Prometheus text on GET /metrics (cpp-httplib), on its
-// own thread, so a scrape never waits for a gRPC worker.
+// own thread, so a scrape never waits for a gRPC worker. With a token, a scrape must send
+// "Authorization: Bearer <token>" (scheme case-insensitive; Prometheus: `authorization:
+// {credentials_file: ...}` in the scrape config) and gets 401 otherwise.
 
 #include <memory>
 #include <string>
@@ -17,8 +19,10 @@ class ServerMetrics;
 class MetricsEndpoint {
  public:
   /// Binds `host`:`port` (port 0: a free one) and starts serving. Throws std::runtime_error
-  /// when the address cannot be bound. `metrics` must outlive the endpoint.
-  MetricsEndpoint(const std::string& host, int port, const ServerMetrics& metrics);
+  /// when the address cannot be bound. `metrics` must outlive the endpoint. `token`: the
+  /// bearer token a scrape must carry, empty for none.
+  MetricsEndpoint(const std::string& host, int port, const ServerMetrics& metrics,
+                  const std::string& token = "");
   ~MetricsEndpoint();
   MetricsEndpoint(const MetricsEndpoint&) = delete;
   MetricsEndpoint& operator=(const MetricsEndpoint&) = delete;

@@ -79,6 +79,15 @@ void apply_config_json(const std::string& json_text, const std::string& source,
       config.tls_key = json_string(value, where);
     } else if (key == "auth-token") {
       config.auth_token = json_string(value, where);
+    } else if (key == "metrics-token") {
+      config.metrics_token = json_string(value, where);
+    } else if (key == "drain-seconds") {
+      require(value.is_number(), where + ": expected a number of seconds, got " + value.dump());
+      config.drain_seconds = value.get<double>();
+    } else if (key == "max-rpc-threads") {
+      config.max_rpc_threads = json_size(value, where);
+    } else if (key == "max-concurrent-streams") {
+      config.max_concurrent_streams = json_size(value, where);
     } else if (key == "metrics-address") {
       config.metrics_address = json_string(value, where);
     } else if (key == "preload-builtins") {
@@ -90,7 +99,8 @@ void apply_config_json(const std::string& json_text, const std::string& source,
     } else {
       throw InputError(where + ": unknown setting (known: address, threads, cache-mb, "
                        "max-message-mb, queue-limit, log-level, tls-cert, tls-key, auth-token, "
-                       "metrics-address, preload-builtins, drain-timeout)");
+                       "metrics-token, metrics-address, preload-builtins, drain-seconds, "
+                       "drain-timeout, max-rpc-threads, max-concurrent-streams)");
     }
   }
 }
@@ -125,12 +135,21 @@ void validate_server_config(const ServerConfig& config) {
               "': expected one of trace, debug, info, warn, error, critical, off");
   require(config.tls_cert.empty() == config.tls_key.empty(),
           "tls-cert/tls-key: give both files for TLS, or neither for plaintext");
-  require(std::isfinite(config.drain_timeout_s) && config.drain_timeout_s >= 0.0,
-          "drain-timeout: must be a finite number of seconds >= 0");
+  require(std::isfinite(config.drain_timeout_s) && config.drain_timeout_s >= 0.0 &&
+              config.drain_timeout_s <= 3600.0,
+          "drain-timeout: must be a number of seconds in [0, 3600]");
+  require(std::isfinite(config.drain_seconds) && config.drain_seconds >= 0.0 &&
+              config.drain_seconds <= 3600.0,
+          "drain-seconds: must be a number of seconds in [0, 3600]");
+  require(config.max_rpc_threads >= 8 && config.max_rpc_threads <= 100000,
+          "max-rpc-threads: must be in [8, 100000] (gRPC's pollers take some of them)");
+  require(config.max_concurrent_streams >= 1 && config.max_concurrent_streams <= 100000,
+          "max-concurrent-streams: must be in [1, 100000]");
 }
 
 CommandLineResult parse_command_line(int argc, const char* const* argv,
-                                     const std::optional<std::string>& env_auth_token) {
+                                     const std::optional<std::string>& env_auth_token,
+                                     const std::optional<std::string>& env_metrics_token) {
   const ServerConfig defaults = default_server_config();
   ServerConfig cli = defaults;
   std::string config_path;
@@ -139,7 +158,7 @@ CommandLineResult parse_command_line(int argc, const char* const* argv,
       "frogger-server: the FRoGGeR grasp refinement server (gRPC API frogger.v1).\n"
       "Keeps robot and object models cached in memory and refines candidate grasps in parallel.\n"
       "Settings come from the defaults, then --config FILE (JSON, keys = long option names\n"
-      "without dashes), then FROGGER_AUTH_TOKEN, then the command line.",
+      "without dashes), then FROGGER_AUTH_TOKEN / FROGGER_METRICS_TOKEN, then the command line.",
       "frogger-server"};
   app.set_version_flag("--version", "frogger-server 0.1.0");
 
@@ -178,15 +197,31 @@ CommandLineResult parse_command_line(int argc, const char* const* argv,
                      "bearer token every call must carry as 'authorization: Bearer TOKEN' "
                      "(default: $FROGGER_AUTH_TOKEN; empty: no authentication)"),
       [&](ServerConfig& c) { c.auth_token = cli.auth_token; });
+  add(app.add_option("--metrics-token", cli.metrics_token,
+                     "bearer token GET /metrics must carry as 'Authorization: Bearer TOKEN' "
+                     "(default: $FROGGER_METRICS_TOKEN; empty: the endpoint is open)"),
+      [&](ServerConfig& c) { c.metrics_token = cli.metrics_token; });
   add(app.add_option("--metrics-address", cli.metrics_address,
                      "Prometheus metrics endpoint HOST:PORT (GET /metrics), or 'off'"),
       [&](ServerConfig& c) { c.metrics_address = cli.metrics_address; });
   add(app.add_option("--preload-builtins", cli.preload_builtins,
                      "load the robots and objects shipped in assets/ (true/false)"),
       [&](ServerConfig& c) { c.preload_builtins = cli.preload_builtins; });
+  add(app.add_option("--drain-seconds", cli.drain_seconds,
+                     "after SIGTERM/SIGINT, seconds the server goes on serving with health "
+                     "NOT_SERVING (so load balancers stop sending) before it shuts down; a "
+                     "second signal exits at once"),
+      [&](ServerConfig& c) { c.drain_seconds = cli.drain_seconds; });
   add(app.add_option("--drain-timeout", cli.drain_timeout_s,
-                     "seconds SIGTERM/SIGINT waits for in-flight calls before cancelling them"),
+                     "then, seconds the shutdown waits for in-flight calls before cancelling them"),
       [&](ServerConfig& c) { c.drain_timeout_s = cli.drain_timeout_s; });
+  add(app.add_option("--max-rpc-threads", cli.max_rpc_threads,
+                     "most threads gRPC runs calls on (ResourceQuota); calls beyond it get "
+                     "RESOURCE_EXHAUSTED"),
+      [&](ServerConfig& c) { c.max_rpc_threads = cli.max_rpc_threads; });
+  add(app.add_option("--max-concurrent-streams", cli.max_concurrent_streams,
+                     "most concurrent calls per client connection (HTTP/2 streams)"),
+      [&](ServerConfig& c) { c.max_concurrent_streams = cli.max_concurrent_streams; });
 
   try {
     app.parse(argc, argv);
@@ -202,6 +237,9 @@ CommandLineResult parse_command_line(int argc, const char* const* argv,
       apply_config_json(read_text_file(config_path, "--config"), config_path, config);
     }
     if (env_auth_token && !env_auth_token->empty()) config.auth_token = *env_auth_token;
+    if (env_metrics_token && !env_metrics_token->empty()) {
+      config.metrics_token = *env_metrics_token;
+    }
     for (const auto& [option, copy] : overrides) {
       if (option->count() > 0) copy(config);
     }

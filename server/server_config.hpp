@@ -28,12 +28,23 @@ struct ServerConfig {
   std::string tls_key;
   /// Shared bearer token required on every frogger.v1 call; empty: no authentication.
   std::string auth_token;
+  /// Bearer token GET /metrics requires (FROGGER_METRICS_TOKEN); empty: the endpoint is open.
+  std::string metrics_token;
   /// Prometheus text endpoint HOST:PORT (GET /metrics); "off" disables it.
   std::string metrics_address = "127.0.0.1:9464";
   /// Load the robots and objects shipped in assets/ at start-up.
   bool preload_builtins = true;
-  /// How long SIGTERM/SIGINT waits for in-flight calls before cancelling them, s.
-  double drain_timeout_s = 30.0;
+  /// After SIGTERM/SIGINT: how long the server goes on serving with health NOT_SERVING, so that
+  /// load balancers and Kubernetes take it out of rotation first, s.
+  double drain_seconds = 5.0;
+  /// Then: how long Shutdown waits for in-flight calls before cancelling them, s. The two
+  /// together (25 s) fit Kubernetes' default terminationGracePeriodSeconds of 30.
+  double drain_timeout_s = 20.0;
+  /// Most threads gRPC may use for calls (grpc::ResourceQuota::SetMaxThreads); a call beyond
+  /// it is answered RESOURCE_EXHAUSTED by gRPC without running a handler.
+  std::size_t max_rpc_threads = 64;
+  /// Most concurrent calls (HTTP/2 streams) per client connection (grpc.max_concurrent_streams).
+  std::size_t max_concurrent_streams = 64;
 };
 
 /// The default configuration with `threads` set to the machine's concurrency.
@@ -57,10 +68,11 @@ struct CommandLineExit {
 using CommandLineResult = std::variant<ServerConfig, CommandLineExit>;
 
 /// Parses argv (argv[0] is the program name). `env_auth_token` is the value of
-/// FROGGER_AUTH_TOKEN, if set. Config-file and validation errors come back as CommandLineExit
+/// FROGGER_AUTH_TOKEN, `env_metrics_token` that of FROGGER_METRICS_TOKEN, if set. Config-file and validation errors come back as CommandLineExit
 /// with exit code 2 and a message naming the setting.
 CommandLineResult parse_command_line(int argc, const char* const* argv,
-                                     const std::optional<std::string>& env_auth_token);
+                                     const std::optional<std::string>& env_auth_token,
+                                     const std::optional<std::string>& env_metrics_token = std::nullopt);
 
 /// Splits "HOST:PORT" (IPv6 as "[::1]:PORT"). Throws InputError naming `field` otherwise.
 struct HostPort {

@@ -119,6 +119,16 @@ std::string ServerMetrics::render_prometheus() const {
                "Model lookups that had to build a model or found nothing.", runtime.cache_misses);
   write_scalar(out, "frogger_cache_evictions_total", "counter",
                "Registered models evicted under the memory budget.", runtime.cache_evictions);
+  write_scalar(out, "frogger_auth_rejections_total", "counter",
+               "Calls refused by the bearer-token check before reaching a handler.",
+               runtime.auth_rejections);
+  write_scalar(out, "frogger_overloaded", "gauge",
+               "1 while the work queue is saturated (health of frogger.v1.GraspService is "
+               "NOT_SERVING).",
+               runtime.overloaded ? 1 : 0);
+  write_scalar(out, "frogger_draining", "gauge",
+               "1 after a stop signal: health NOT_SERVING, shutting down after the drain period.",
+               runtime.draining ? 1 : 0);
   return out.str();
 }
 

@@ -29,6 +29,9 @@ struct RuntimeSnapshot {
   std::uint64_t cache_hits = 0;    ///< model lookups served from the cache
   std::uint64_t cache_misses = 0;  ///< lookups that built a model or found nothing
   std::uint64_t cache_evictions = 0;
+  std::uint64_t auth_rejections = 0;  ///< calls refused by the transport's token check
+  bool overloaded = false;  ///< health of frogger.v1.GraspService is NOT_SERVING for load
+  bool draining = false;    ///< a stop signal came: health NOT_SERVING, shutdown pending
 };
 
 class ServerMetrics {

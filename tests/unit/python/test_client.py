@@ -170,6 +170,19 @@ class LiveServerTest(unittest.TestCase):
         self.assertIn("candidates[0].q: expected 22 values", caught.exception.details)
         self.assertIn("INVALID_ARGUMENT", str(caught.exception))
 
+    def test_invalid_field_is_surfaced_structurally(self):
+        # The server sends google.rpc.BadRequest in grpc-status-details-bin; FroggerError
+        # decodes it (message text unchanged).
+        with self.assertRaises(fc.FroggerError) as caught:
+            self.client.refine("allegro_rh", "sphere", np.zeros((1, 21)))
+        error = caught.exception
+        self.assertEqual(error.code, grpc.StatusCode.INVALID_ARGUMENT)
+        self.assertEqual(len(error.field_violations), 1)
+        self.assertEqual(error.field_violations[0].field, "candidates[0].q")
+        self.assertEqual(f"candidates[0].q: {error.field_violations[0].description}",
+                         error.details)
+        self.assertIsNone(error.retry_delay)
+
     def test_unknown_object_is_not_found_not_reregistered(self):
         with self.assertRaises(fc.FroggerError) as caught:
             self.client.refine("allegro_rh", "sha256:" + "0" * 64, np.zeros((1, 22)))

@@ -91,6 +91,21 @@ if(TARGET frogger_client)
   endif()
 endif()
 
+# Serving behaviour (auth in the transport, drain and signals, per-service and overload health,
+# google.rpc error details, CANCELLED accounting): the real frogger-server and in-process.
+if(TARGET frogger_client)
+  frogger_add_test(test_server_serving
+    SOURCES test_server_serving.cpp
+    LIBS frogger_server_core frogger_client frogger_test_health_check_proto
+    LABELS integration)
+  target_compile_definitions(test_server_serving PRIVATE
+    FROGGER_SERVER_BINARY="$<TARGET_FILE:frogger-server>"
+    FROGGER_STREAM_AND_HANG="${CMAKE_CURRENT_SOURCE_DIR}/stream_and_hang.py")
+  target_include_directories(test_server_serving SYSTEM PRIVATE ${FROGGER_HTTPLIB_INCLUDE_DIR})
+  target_link_libraries(test_server_serving PRIVATE ${FROGGER_HTTPLIB_LIBRARY})
+  add_dependencies(test_server_serving frogger-server)
+endif()
+
 # The CLI's remote mode (refine/generate/evaluate --server) against the real server.
 if(TARGET frogger_client AND TARGET frogger)
   frogger_add_test(test_cli_remote

@@ -61,21 +61,33 @@ class ServerProcess {
   /// -1 on timeout (the process is then killed).
   int terminate(std::chrono::seconds timeout) {
     kill(pid_, SIGTERM);
+    return wait_exit(timeout);
+  }
+
+  /// Sends `signal_number` without waiting.
+  void send_signal(int signal_number) { kill(pid_, signal_number); }
+
+  /// Waits up to `timeout` for the process to exit: its exit code (128 + signal if killed by
+  /// one), -1 when it is still running (it is then left running; the destructor kills it).
+  int wait_exit(std::chrono::milliseconds timeout) {
+    if (exited_) return exit_code_;
     const auto end = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < end) {
+    do {
       int status = 0;
       if (waitpid(pid_, &status, WNOHANG) == pid_) {
         exited_ = true;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+        exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+        return exit_code_;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
+    } while (std::chrono::steady_clock::now() < end);
     return -1;
   }
 
  private:
   pid_t pid_ = -1;
   bool exited_ = false;
+  int exit_code_ = -1;
   std::string target_;
 };
 
