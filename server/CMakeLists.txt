@@ -22,6 +22,7 @@ add_library(frogger_server_core STATIC
   grasp_simulator.cpp
   metrics_endpoint.cpp
   model_registry.cpp
+  parse_error_interceptor.cpp
   proto_conversions.cpp
   refine_settings.cpp
   scene_cache.cpp

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include <grpc/impl/codegen/grpc_types.h>
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
@@ -18,6 +19,7 @@
 #include "bearer_auth.hpp"
 #include "grasp_service.hpp"
 #include "metrics_endpoint.hpp"
+#include "parse_error_interceptor.hpp"
 #include "object/builtin_objects.hpp"
 #include "robot/builtin_robots.hpp"
 
@@ -81,6 +83,7 @@ GraspServer::GraspServer(ServerConfig config, std::shared_ptr<CandidateSolver> s
     snapshot.cache_misses = stats.misses;
     snapshot.cache_evictions = stats.evictions;
     snapshot.auth_rejections = auth_processor_ ? auth_processor_->rejected() : 0;
+    snapshot.unparseable_requests = unparseable_ ? unparseable_->load() : 0;
     snapshot.overloaded = overloaded_.load();
     snapshot.draining = draining_flag_.load();
     return snapshot;
@@ -152,6 +155,12 @@ void GraspServer::start() {
   builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MAX_POLLERS, 2);
   builder.AddChannelArgument(GRPC_ARG_MAX_CONCURRENT_STREAMS,
                              static_cast<int>(config_.max_concurrent_streams));
+  // Unparseable requests: INVALID_ARGUMENT instead of gRPC's bare INTERNAL.
+  auto parse_errors = std::make_unique<ParseErrorInterceptorFactory>();
+  unparseable_ = parse_errors->counter();
+  std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> interceptors;
+  interceptors.push_back(std::move(parse_errors));
+  builder.experimental().SetInterceptorCreators(std::move(interceptors));
   builder.RegisterService(service_.get());
   grpc_server_ = builder.BuildAndStart();
   if (!grpc_server_ || port_ == 0) {

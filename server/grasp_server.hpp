@@ -97,6 +97,7 @@ class GraspServer {
   std::unique_ptr<grpc::Server> grpc_server_;
   std::unique_ptr<MetricsEndpoint> metrics_endpoint_;
   std::shared_ptr<BearerAuthProcessor> auth_processor_;  ///< outlives the listener; null: no token
+  std::shared_ptr<const std::atomic<std::uint64_t>> unparseable_;  ///< ParseErrorInterceptor's count
   int port_ = 0;
   bool shut_down_ = false;
 

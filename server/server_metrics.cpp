@@ -122,6 +122,10 @@ std::string ServerMetrics::render_prometheus() const {
   write_scalar(out, "frogger_auth_rejections_total", "counter",
                "Calls refused by the bearer-token check before reaching a handler.",
                runtime.auth_rejections);
+  write_scalar(out, "frogger_unparseable_requests_total", "counter",
+               "Requests answered INVALID_ARGUMENT because their message was not valid protobuf "
+               "(no handler ran).",
+               runtime.unparseable_requests);
   write_scalar(out, "frogger_overloaded", "gauge",
                "1 while the work queue is saturated (health of frogger.v1.GraspService is "
                "NOT_SERVING).",

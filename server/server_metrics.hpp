@@ -30,6 +30,7 @@ struct RuntimeSnapshot {
   std::uint64_t cache_misses = 0;  ///< lookups that built a model or found nothing
   std::uint64_t cache_evictions = 0;
   std::uint64_t auth_rejections = 0;  ///< calls refused by the transport's token check
+  std::uint64_t unparseable_requests = 0;  ///< request messages that were not valid protobuf
   bool overloaded = false;  ///< health of frogger.v1.GraspService is NOT_SERVING for load
   bool draining = false;    ///< a stop signal came: health NOT_SERVING, shutdown pending
 };

@@ -234,7 +234,8 @@ TEST(ServerAuth, LargeMessageWithoutTokenIsRefusedBeforeItIsParsed) {
   auto channel = grpc::CreateChannel(server.target(), grpc::InsecureChannelCredentials());
   // 48 MiB that are no protobuf at all (0xff is never a valid field key): whoever parses it
   // fails. Without a token the answer is UNAUTHENTICATED, so nothing parsed it; with the token
-  // the same bytes reach gRPC's deserializer and fail there.
+  // the same bytes reach gRPC's deserializer and fail there (INVALID_ARGUMENT naming the
+  // request, ParseErrorInterceptor).
   const std::string garbage(48u << 20, '\xff');
   const std::string method = "/frogger.v1.GraspService/RegisterObject";
   const grpc::Status anonymous = raw_unary(channel, method, garbage, "");
@@ -242,12 +243,14 @@ TEST(ServerAuth, LargeMessageWithoutTokenIsRefusedBeforeItIsParsed) {
   const grpc::Status wrong = raw_unary(channel, method, garbage, "Bearer nope");
   EXPECT_EQ(wrong.error_code(), grpc::StatusCode::UNAUTHENTICATED) << wrong.error_message();
   const grpc::Status authenticated = raw_unary(channel, method, garbage, std::string("Bearer ") + kToken);
-  EXPECT_NE(authenticated.error_code(), grpc::StatusCode::UNAUTHENTICATED);
-  EXPECT_NE(authenticated.error_code(), grpc::StatusCode::OK);
+  EXPECT_EQ(authenticated.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(authenticated.error_message(),
+            "request: not a valid protobuf message for /frogger.v1.GraspService/RegisterObject");
 
   const auto [code, text] = scrape(metrics_port);
   ASSERT_EQ(code, 200);
   EXPECT_EQ(sample(text, "frogger_auth_rejections_total"), 2.0);
+  EXPECT_EQ(sample(text, "frogger_unparseable_requests_total"), 1.0);
   EXPECT_EQ(text.find("method=\"RegisterObject\""), std::string::npos)
       << "a RegisterObject handler ran";
   // And the server is fine afterwards.
@@ -396,6 +399,21 @@ TEST(ServerErrorDetails, InvalidArgumentCarriesBadRequestWithTheField) {
   google::rpc::BadRequest missing_field;
   ASSERT_TRUE(decoded_details(missing).details(0).UnpackTo(&missing_field));
   EXPECT_EQ(missing_field.field_violations(0).field(), "robot_id");
+}
+
+TEST(ServerErrorDetails, UnparseableRequestIsInvalidArgumentNotInternal) {
+  TestServer t(test_config());
+  const std::string garbage("\xff\xff\xff", 3);
+  for (const std::string method : {"Refine", "ListModels", "RegisterRobot"}) {
+    const grpc::Status status =
+        raw_unary(t.channel, "/frogger.v1.GraspService/" + method, garbage, "");
+    EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << method;
+    google::rpc::BadRequest bad_request;
+    ASSERT_TRUE(decoded_details(status).details(0).UnpackTo(&bad_request)) << method;
+    EXPECT_EQ(bad_request.field_violations(0).field(), "request");
+  }
+  // A valid request still goes through the interceptor untouched.
+  EXPECT_TRUE(list_models(t.channel, "").ok());
 }
 
 TEST(ServerErrorDetails, ResourceExhaustedCarriesRetryInfo) {
