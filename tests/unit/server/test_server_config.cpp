@@ -59,6 +59,35 @@ TEST(ServerConfig, AuthTokenFromEnvironmentUnlessGivenOnTheCommandLine) {
   EXPECT_EQ(std::get<ServerConfig>(from_cli).auth_token, "cli-secret");
 }
 
+TEST(ServerConfig, ServingSettingsHaveKubernetesDefaultsAndAreValidated) {
+  const ServerConfig defaults = std::get<ServerConfig>(parse({}));
+  EXPECT_EQ(defaults.drain_seconds, 5.0);
+  EXPECT_EQ(defaults.drain_timeout_s, 20.0);
+  EXPECT_LT(defaults.drain_seconds + defaults.drain_timeout_s, 30.0);  // k8s default grace
+  EXPECT_TRUE(defaults.metrics_token.empty());
+  const ServerConfig given = std::get<ServerConfig>(
+      parse({"--drain-seconds", "2.5", "--max-rpc-threads", "32", "--max-concurrent-streams", "8",
+             "--metrics-token", "m"}));
+  EXPECT_EQ(given.drain_seconds, 2.5);
+  EXPECT_EQ(given.max_rpc_threads, 32u);
+  EXPECT_EQ(given.max_concurrent_streams, 8u);
+  EXPECT_EQ(given.metrics_token, "m");
+  const std::vector<const char*> argv{"frogger-server"};
+  const auto from_env = parse_command_line(1, argv.data(), std::nullopt, std::string("env-m"));
+  EXPECT_EQ(std::get<ServerConfig>(from_env).metrics_token, "env-m");
+  for (const auto& [args, field] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"--drain-seconds", "-1"}, "drain-seconds"},
+           {{"--drain-seconds", "1e300"}, "drain-seconds"},
+           {{"--max-rpc-threads", "2"}, "max-rpc-threads"},
+           {{"--max-concurrent-streams", "0"}, "max-concurrent-streams"}}) {
+    const auto result = parse(args);
+    ASSERT_TRUE(std::holds_alternative<CommandLineExit>(result)) << args[0] << " " << args[1];
+    EXPECT_EQ(std::get<CommandLineExit>(result).exit_code, 2);
+    EXPECT_NE(std::get<CommandLineExit>(result).text.find(field), std::string::npos)
+        << std::get<CommandLineExit>(result).text;
+  }
+}
+
 TEST(ServerConfig, HelpIsReadableAndExitsZero) {
   const auto result = parse({"--help"});
   ASSERT_TRUE(std::holds_alternative<CommandLineExit>(result));
