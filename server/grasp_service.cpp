@@ -109,10 +109,18 @@ grpc::Status GraspService::handle(const char* method, grpc::ServerContext* conte
   } catch (const std::exception& error) {
     status = grpc::Status(grpc::StatusCode::INTERNAL, std::string("internal error: ") + error.what());
   }
-  // A client that went away (or whose deadline passed) is CANCELLED, whatever the handler made
-  // of the failed writes; deadline errors the handler saw itself stay DEADLINE_EXCEEDED.
-  if (context->IsCancelled() && (status.ok() || status.error_code() == grpc::StatusCode::UNAVAILABLE)) {
-    status = grpc::Status(grpc::StatusCode::CANCELLED, "cancelled by the client or its deadline");
+  // A call gRPC cancelled is recorded as what happened, whatever the handler made of it (a
+  // failed write, a stop it noticed first): DEADLINE_EXCEEDED when its deadline has passed,
+  // else CANCELLED (the client cancelled or went away), never UNAVAILABLE or OK.
+  if (context->IsCancelled()) {
+    const bool deadline_passed = context->deadline() <= std::chrono::system_clock::now();
+    const grpc::StatusCode code = status.error_code();
+    if (deadline_passed && (status.ok() || code == grpc::StatusCode::UNAVAILABLE ||
+                            code == grpc::StatusCode::CANCELLED)) {
+      status = grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED, "the deadline passed");
+    } else if (!deadline_passed && (status.ok() || code == grpc::StatusCode::UNAVAILABLE)) {
+      status = grpc::Status(grpc::StatusCode::CANCELLED, "cancelled by the client");
+    }
   }
   // google.rpc.BadRequest / RetryInfo in grpc-status-details-bin (message text unchanged).
   status = with_error_details(status);

@@ -493,6 +493,41 @@ TEST(ServerCancellation, CancelledStreamsAndGeneratesAreCountedCancelled) {
   EXPECT_EQ(metrics.request_count("Generate", "UNAVAILABLE"), 0u);
 }
 
+TEST(ServerCancellation, ExpiredDeadlineIsCountedDeadlineExceededNotCancelled) {
+  auto solver = std::make_shared<EchoSolver>(2000ms);
+  TestServer t(test_config(1), solver);
+  const std::string robot = t.register_allegro();
+  const std::string object = t.register_sphere(0.05);
+  v1::RefineRequest request;
+  request.set_robot_id(robot);
+  request.set_object_id(object);
+  auto* q = request.add_candidates()->mutable_q();
+  for (int k = 0; k < 22; ++k) q->add_values(0.0);
+  // The only worker is busy for 2 s, so the second call waits in the queue past its deadline.
+  auto busy = std::async(std::launch::async, [&] {
+    v1::RefineResponse response;
+    grpc::ClientContext context;
+    return t.stub->Refine(&context, request, &response);
+  });
+  while (solver->running == 0) std::this_thread::sleep_for(5ms);
+  v1::RefineResponse response;
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + 200ms);
+  EXPECT_EQ(t.stub->Refine(&context, request, &response).error_code(),
+            grpc::StatusCode::DEADLINE_EXCEEDED);
+  EXPECT_TRUE(busy.get().ok());
+  const auto& metrics = t.server.metrics();
+  const auto end = Clock::now() + 10s;
+  while (metrics.request_count("Refine", "DEADLINE_EXCEEDED") +
+                 metrics.request_count("Refine", "CANCELLED") ==
+             0 &&
+         Clock::now() < end) {
+    std::this_thread::sleep_for(20ms);
+  }
+  EXPECT_EQ(metrics.request_count("Refine", "DEADLINE_EXCEEDED"), 1u);
+  EXPECT_EQ(metrics.request_count("Refine", "CANCELLED"), 0u);
+}
+
 // A client process SIGKILLed mid-stream (its connection dies without a word).
 TEST(ServerCancellation, KilledClientIsCountedCancelled) {
   const int metrics_port = free_port();
