@@ -50,6 +50,25 @@ bool binds_every_interface(const std::string& host) {
 
 }  // namespace
 
+std::vector<std::string> exposure_warnings(const ServerConfig& config) {
+  std::vector<std::string> warnings;
+  if (config.auth_token.empty() &&
+      binds_every_interface(split_host_port(config.address, "address").host)) {
+    warnings.push_back("listening on every interface (" + config.address +
+                       ") without a bearer token: anyone who can reach the port can register "
+                       "models and use the workers (set --auth-token / FROGGER_AUTH_TOKEN" +
+                       (config.tls_cert.empty() ? ", and --tls-cert/--tls-key" : "") + ")");
+  }
+  if (config.metrics_address != "off" && config.metrics_token.empty() &&
+      binds_every_interface(split_host_port(config.metrics_address, "metrics-address").host)) {
+    warnings.push_back("the metrics endpoint listens on every interface (" +
+                       config.metrics_address +
+                       ") without a token: anyone who can reach it reads the server's metrics "
+                       "(set --metrics-token / FROGGER_METRICS_TOKEN, or bind it to loopback)");
+  }
+  return warnings;
+}
+
 std::shared_ptr<spdlog::logger> make_stderr_logger(const std::string& level) {
   auto logger = std::make_shared<spdlog::logger>(
       "frogger-server", std::make_shared<spdlog::sinks::stderr_color_sink_mt>());
@@ -178,20 +197,8 @@ void GraspServer::start() {
                                                           config_.metrics_token);
     logger_->info("metrics on http://{}:{}/metrics{}", metrics.host, metrics_endpoint_->port(),
                   config_.metrics_token.empty() ? "" : " (bearer token required)");
-    if (config_.metrics_token.empty() && binds_every_interface(metrics.host)) {
-      logger_->warn("the metrics endpoint listens on every interface ({}) without a token: "
-                    "anyone who can reach it reads the server's metrics (set "
-                    "--metrics-token / FROGGER_METRICS_TOKEN, or bind it to loopback)",
-                    config_.metrics_address);
-    }
   }
-  if (config_.auth_token.empty() &&
-      binds_every_interface(split_host_port(config_.address, "address").host)) {
-    logger_->warn("listening on every interface ({}) without a bearer token: anyone who can reach "
-                  "the port can register models and use the workers (set --auth-token / "
-                  "FROGGER_AUTH_TOKEN{})",
-                  config_.address, config_.tls_cert.empty() ? ", and --tls-cert/--tls-key" : "");
-  }
+  for (const std::string& warning : exposure_warnings(config_)) logger_->warn("{}", warning);
   logger_->info("listening on {} ({}, {} worker threads, queue limit {}, cache {} MiB{})",
                 target(), config_.tls_cert.empty() ? "plaintext" : "TLS", config_.threads,
                 config_.queue_limit, config_.cache_mb,

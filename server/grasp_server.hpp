@@ -11,6 +11,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <spdlog/logger.h>
 
@@ -111,6 +112,10 @@ class GraspServer {
   bool watcher_stop_ = false;
   std::thread watcher_;
 };
+
+/// What start() logs as warnings about `config`: listening on every interface (0.0.0.0, ::)
+/// without a bearer token, and the same for the metrics endpoint without its token.
+std::vector<std::string> exposure_warnings(const ServerConfig& config);
 
 /// A stderr logger named "frogger-server" at `level` (not registered globally with spdlog).
 std::shared_ptr<spdlog::logger> make_stderr_logger(const std::string& level);

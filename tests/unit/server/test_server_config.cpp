@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/error.hpp"
+#include "grasp_server.hpp"
 #include "server_config.hpp"
 
 namespace frogger::server {
@@ -86,6 +87,28 @@ TEST(ServerConfig, ServingSettingsHaveKubernetesDefaultsAndAreValidated) {
     EXPECT_NE(std::get<CommandLineExit>(result).text.find(field), std::string::npos)
         << std::get<CommandLineExit>(result).text;
   }
+}
+
+TEST(ServerConfig, EveryInterfaceWithoutATokenIsWarnedAbout) {
+  ServerConfig config = default_server_config();
+  EXPECT_TRUE(exposure_warnings(config).empty());  // loopback
+  for (const std::string address : {"0.0.0.0:50051", "[::]:50051"}) {
+    config.address = address;
+    config.auth_token.clear();
+    const auto warnings = exposure_warnings(config);
+    ASSERT_EQ(warnings.size(), 1u) << address;
+    EXPECT_NE(warnings[0].find("without a bearer token"), std::string::npos);
+    config.auth_token = "t";
+    EXPECT_TRUE(exposure_warnings(config).empty()) << address;
+  }
+  config.metrics_address = "0.0.0.0:9464";
+  ASSERT_EQ(exposure_warnings(config).size(), 1u);
+  EXPECT_NE(exposure_warnings(config)[0].find("metrics"), std::string::npos);
+  config.metrics_token = "m";
+  EXPECT_TRUE(exposure_warnings(config).empty());
+  config.metrics_address = "off";
+  config.metrics_token.clear();
+  EXPECT_TRUE(exposure_warnings(config).empty());
 }
 
 TEST(ServerConfig, HelpIsReadableAndExitsZero) {
