@@ -16,11 +16,13 @@ add_library(frogger_server_core STATIC
   content_hash.cpp
   engine_candidate_solver.cpp
   engine_result_conversion.cpp
+  error_details.cpp
   grasp_server.cpp
   grasp_service.cpp
   grasp_simulator.cpp
   metrics_endpoint.cpp
   model_registry.cpp
+  parse_error_interceptor.cpp
   proto_conversions.cpp
   refine_settings.cpp
   scene_cache.cpp

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "common/error.hpp"
+#include "error_details.hpp"
 #include "frogger/v1/status_code_name.h"
 #include "grasp_simulator.hpp"
 #include "outcome_queue.hpp"
@@ -83,6 +84,12 @@ void require_model_id(const std::string& id, const char* field) {
                                               std::to_string(id.size()) + ")");
 }
 
+// A registration whose client has gone (or the server's shutdown deadline cancelled it) does
+// not start building: at shutdown, queued registrations are dropped instead of delaying exit.
+grpc::Status cancelled_before_build() {
+  return {grpc::StatusCode::CANCELLED, "cancelled before the model was built"};
+}
+
 grpc::Status resource_exhausted(std::size_t wanted, const WorkerPool& pool) {
   return {grpc::StatusCode::RESOURCE_EXHAUSTED,
           "the work queue is full: " + std::to_string(wanted) + " candidate(s) do not fit (" +
@@ -108,7 +115,7 @@ struct GraspService::PreparedRequest {
 };
 
 GraspService::GraspService(ServiceContext context)
-    : ctx_(std::move(context)), auth_(ctx_.auth_token) {
+    : ctx_(std::move(context)) {
   if (ctx_.stream_window == 0) ctx_.stream_window = 4 * ctx_.pool->num_threads();
 }
 
@@ -124,20 +131,30 @@ grpc::Status GraspService::handle(const char* method, grpc::ServerContext* conte
   }
   context->AddInitialMetadata("x-request-id", log.request_id);
 
-  grpc::Status status = auth_.check(*context);
-  if (status.ok()) {
-    try {
-      status = body(log);
-    } catch (const RpcError& error) {
-      status = error.status;
-    } catch (const InputError& error) {
-      status = invalid_argument(error.what());
-    } catch (const std::exception& error) {
-      status = grpc::Status(grpc::StatusCode::INTERNAL, std::string("internal error: ") + error.what());
-    }
+  // The bearer token was checked by the transport before this call reached a handler
+  // (BearerAuthProcessor, see bearer_auth.hpp).
+  grpc::Status status;
+  try {
+    status = body(log);
+  } catch (const RpcError& error) {
+    status = error.status;
+  } catch (const InputError& error) {
+    status = invalid_argument(error.what());
+  } catch (const std::exception& error) {
+    status = grpc::Status(grpc::StatusCode::INTERNAL, std::string("internal error: ") + error.what());
   }
-  if (context->IsCancelled() && status.ok()) {
-    status = grpc::Status(grpc::StatusCode::CANCELLED, "cancelled by the client or its deadline");
+  // A call gRPC cancelled is recorded as what happened, whatever the handler made of it (a
+  // failed write, a stop it noticed first): DEADLINE_EXCEEDED when its deadline has passed,
+  // else CANCELLED (the client cancelled or went away), never UNAVAILABLE or OK.
+  if (context->IsCancelled()) {
+    const bool deadline_passed = context->deadline() <= std::chrono::system_clock::now();
+    const grpc::StatusCode code = status.error_code();
+    if (deadline_passed && (status.ok() || code == grpc::StatusCode::UNAVAILABLE ||
+                            code == grpc::StatusCode::CANCELLED)) {
+      status = grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED, "the deadline passed");
+    } else if (!deadline_passed && (status.ok() || code == grpc::StatusCode::UNAVAILABLE)) {
+      status = grpc::Status(grpc::StatusCode::CANCELLED, "cancelled by the client");
+    }
   }
   // Messages echo client strings (names, paths); a status travels in trailers, which gRPC
   // limits to a few KiB, so a longer one would reach the client as RESOURCE_EXHAUSTED.
@@ -145,6 +162,8 @@ grpc::Status GraspService::handle(const char* method, grpc::ServerContext* conte
     status = grpc::Status(status.error_code(),
                           status.error_message().substr(0, kMaxMessage) + "... (truncated)");
   }
+  // google.rpc.BadRequest / RetryInfo in grpc-status-details-bin (message text unchanged).
+  status = with_error_details(status);
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   const char* code = status_code_name(status.error_code());
   ctx_.metrics->record_request(method, code, seconds);
@@ -301,6 +320,7 @@ grpc::Status GraspService::RegisterRobot(grpc::ServerContext* context,
                                          const v1::RegisterRobotRequest* request,
                                          v1::RegisterRobotResponse* response) {
   return handle("RegisterRobot", context, [&](RequestLog& log) {
+    if (context->IsCancelled()) return cancelled_before_build();
     const RobotSource source = to_robot_source(*request);
     std::optional<Registration<CachedRobot>> registered;
     try {
@@ -321,6 +341,7 @@ grpc::Status GraspService::RegisterObject(grpc::ServerContext* context,
                                           const v1::RegisterObjectRequest* request,
                                           v1::RegisterObjectResponse* response) {
   return handle("RegisterObject", context, [&](RequestLog& log) {
+    if (context->IsCancelled()) return cancelled_before_build();
     const ObjectSource source = to_object_source(*request);
     std::optional<Registration<CachedObject>> registered;
     try {
@@ -554,7 +575,7 @@ grpc::Status GraspService::RefineStream(
     if (context->IsCancelled()) {
       return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled by the client or its deadline");
     }
-    if (write_failed) return grpc::Status(grpc::StatusCode::UNAVAILABLE, "the client went away");
+    if (write_failed) return grpc::Status(grpc::StatusCode::CANCELLED, "the client went away");
     return grpc::Status::OK;
   });
 }
@@ -636,7 +657,7 @@ grpc::Status GraspService::Generate(grpc::ServerContext* context,
         response.mutable_result()->Swap(&outcome->result);
         if (!writer->Write(response)) {
           stop->request_stop();
-          return grpc::Status(grpc::StatusCode::UNAVAILABLE, "the client went away");
+          return grpc::Status(grpc::StatusCode::CANCELLED, "the client went away");
         }
         if (++found == request->num_grasps()) stop->request_stop();
       }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/error.hpp"
+#include "grasp_server.hpp"
 #include "server_config.hpp"
 
 namespace frogger::server {
@@ -57,6 +58,57 @@ TEST(ServerConfig, AuthTokenFromEnvironmentUnlessGivenOnTheCommandLine) {
   EXPECT_EQ(std::get<ServerConfig>(from_env).auth_token, "env-secret");
   auto from_cli = parse({"--auth-token", "cli-secret"}, std::string("env-secret"));
   EXPECT_EQ(std::get<ServerConfig>(from_cli).auth_token, "cli-secret");
+}
+
+TEST(ServerConfig, ServingSettingsHaveKubernetesDefaultsAndAreValidated) {
+  const ServerConfig defaults = std::get<ServerConfig>(parse({}));
+  EXPECT_EQ(defaults.drain_seconds, 5.0);
+  EXPECT_EQ(defaults.drain_timeout_s, 20.0);
+  EXPECT_LT(defaults.drain_seconds + defaults.drain_timeout_s, 30.0);  // k8s default grace
+  EXPECT_TRUE(defaults.metrics_token.empty());
+  const ServerConfig given = std::get<ServerConfig>(
+      parse({"--drain-seconds", "2.5", "--max-rpc-threads", "32", "--max-concurrent-streams", "8",
+             "--metrics-token", "m"}));
+  EXPECT_EQ(given.drain_seconds, 2.5);
+  EXPECT_EQ(given.max_rpc_threads, 32u);
+  EXPECT_EQ(given.max_concurrent_streams, 8u);
+  EXPECT_EQ(given.metrics_token, "m");
+  const std::vector<const char*> argv{"frogger-server"};
+  const auto from_env = parse_command_line(1, argv.data(), std::nullopt, std::string("env-m"));
+  EXPECT_EQ(std::get<ServerConfig>(from_env).metrics_token, "env-m");
+  for (const auto& [args, field] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"--drain-seconds", "-1"}, "drain-seconds"},
+           {{"--drain-seconds", "1e300"}, "drain-seconds"},
+           {{"--max-rpc-threads", "2"}, "max-rpc-threads"},
+           {{"--max-concurrent-streams", "0"}, "max-concurrent-streams"}}) {
+    const auto result = parse(args);
+    ASSERT_TRUE(std::holds_alternative<CommandLineExit>(result)) << args[0] << " " << args[1];
+    EXPECT_EQ(std::get<CommandLineExit>(result).exit_code, 2);
+    EXPECT_NE(std::get<CommandLineExit>(result).text.find(field), std::string::npos)
+        << std::get<CommandLineExit>(result).text;
+  }
+}
+
+TEST(ServerConfig, EveryInterfaceWithoutATokenIsWarnedAbout) {
+  ServerConfig config = default_server_config();
+  EXPECT_TRUE(exposure_warnings(config).empty());  // loopback
+  for (const std::string address : {"0.0.0.0:50051", "[::]:50051"}) {
+    config.address = address;
+    config.auth_token.clear();
+    const auto warnings = exposure_warnings(config);
+    ASSERT_EQ(warnings.size(), 1u) << address;
+    EXPECT_NE(warnings[0].find("without a bearer token"), std::string::npos);
+    config.auth_token = "t";
+    EXPECT_TRUE(exposure_warnings(config).empty()) << address;
+  }
+  config.metrics_address = "0.0.0.0:9464";
+  ASSERT_EQ(exposure_warnings(config).size(), 1u);
+  EXPECT_NE(exposure_warnings(config)[0].find("metrics"), std::string::npos);
+  config.metrics_token = "m";
+  EXPECT_TRUE(exposure_warnings(config).empty());
+  config.metrics_address = "off";
+  config.metrics_token.clear();
+  EXPECT_TRUE(exposure_warnings(config).empty());
 }
 
 TEST(ServerConfig, HelpIsReadableAndExitsZero) {
