@@ -468,6 +468,9 @@ TEST(ServerCancellation, CancelledStreamsAndGeneratesAreCountedCancelled) {
     context.TryCancel();
     stream->Finish();
   }
+  // The stream's solve winds down first, so that the wait below sees Generate's own trial
+  // (otherwise Generate could be cancelled before its handler started and never be counted).
+  while (solver->running != 0) std::this_thread::sleep_for(5ms);
   {
     v1::GenerateRequest request;
     request.set_robot_id(robot);
