@@ -28,6 +28,7 @@ import signal
 import socket
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 import urllib.request
@@ -400,7 +401,8 @@ def main() -> int:
         args.hand_spec_text = file.read()
 
     metrics_port = free_port()
-    log_path = os.path.abspath(f"soak-server-{os.getpid()}.log")
+    # The server log goes to the temporary directory, not into the caller's working tree.
+    log_path = os.path.join(tempfile.gettempdir(), f"frogger-soak-server-{os.getpid()}.log")
     log = open(log_path, "wb")
     server = subprocess.Popen(
         [args.server, "--address", "127.0.0.1:0", "--metrics-address",
