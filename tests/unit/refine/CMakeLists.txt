@@ -15,7 +15,8 @@ frogger_add_test(test_refine
   LIBS frogger_refine fcl ${FROGGER_KDL_PARSER_LIBRARY} ${FROGGER_URDFDOM_MODEL_LIBRARY} ${orocos_kdl_LIBRARIES}
        ${FROGGER_GLPK_LIBRARY}
   LABELS unit)
-target_include_directories(test_refine PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/object)
+target_include_directories(test_refine PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/object
+  ${PROJECT_SOURCE_DIR}/tests/unit/metrics)
 target_include_directories(test_refine SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 
 # Replaces the global operator new to count allocations: keep it in a binary of its own.

@@ -45,6 +45,7 @@
 #include "refine/refine_result.hpp"
 #include "refine/refine_scene.hpp"
 #include "robot/kinematics.hpp"
+#include "glpk_oracle.hpp"   // tests/unit/metrics: the min-weight LP oracle
 #include "test_helpers.hpp"  // tests/unit/object: the independent mesh oracles
 
 namespace frogger::test {
@@ -194,39 +195,11 @@ inline Eigen::Matrix3d method_contact_frame(const Eigen::Vector3d& n) {
   return R;
 }
 
-// l* = max l s.t. W w = 0, 1ᵀw = 1, w ≥ l (GLPK primal simplex, presolve off). NaN on failure.
+// l* = max l s.t. W w = 0, 1ᵀw = 1, w ≥ l, by the metrics tests' GLPK oracle (primal simplex,
+// presolve off). NaN when GLPK finds no optimum.
 inline double glpk_min_weight_value(const Eigen::Matrix<double, 6, Eigen::Dynamic>& W) {
-  const int m = static_cast<int>(W.cols());
-  glp_prob* lp = glp_create_prob();
-  glp_set_obj_dir(lp, GLP_MAX);
-  glp_add_cols(lp, m + 1);
-  for (int j = 1; j <= m + 1; ++j) glp_set_col_bnds(lp, j, GLP_FR, 0.0, 0.0);
-  glp_set_obj_coef(lp, m + 1, 1.0);
-  glp_add_rows(lp, 7 + m);
-  std::vector<int> ia{0}, ja{0};
-  std::vector<double> ar{0.0};
-  const auto add = [&](int r, int c, double v) { ia.push_back(r), ja.push_back(c), ar.push_back(v); };
-  for (int r = 0; r < 6; ++r) {
-    glp_set_row_bnds(lp, r + 1, GLP_FX, 0.0, 0.0);
-    for (int j = 0; j < m; ++j) add(r + 1, j + 1, W(r, j));
-  }
-  glp_set_row_bnds(lp, 7, GLP_FX, 1.0, 1.0);
-  for (int j = 0; j < m; ++j) add(7, j + 1, 1.0);
-  for (int j = 0; j < m; ++j) {
-    glp_set_row_bnds(lp, 8 + j, GLP_LO, 0.0, 0.0);
-    add(8 + j, j + 1, 1.0);
-    add(8 + j, m + 1, -1.0);
-  }
-  glp_load_matrix(lp, static_cast<int>(ia.size()) - 1, ia.data(), ja.data(), ar.data());
-  glp_smcp parm;
-  glp_init_smcp(&parm);
-  parm.msg_lev = GLP_MSG_OFF;
-  parm.tol_bnd = 1e-10;
-  parm.tol_dj = 1e-10;
-  glp_simplex(lp, &parm);
-  const double value = glp_get_status(lp) == GLP_OPT ? glp_get_obj_val(lp) : std::nan("");
-  glp_delete_prob(lp);
-  return value;
+  const frogger::testing::GlpkSolution solution = frogger::testing::glpk_min_weight(W);
+  return solution.optimal ? solution.l : std::nan("");
 }
 
 // min t s.t. |(G f)_r| ≤ t, each contact force (frame C_i) in the 8-sided pyramid that
