@@ -17,3 +17,10 @@ target_include_directories(test_kinematics_kdl SYSTEM PRIVATE ${orocos_kdl_INCLU
 foreach(t test_robot_model test_robot_input_errors test_kinematics test_kinematics_kdl)
   target_compile_definitions(${t} PRIVATE FROGGER_ROBOT_TEST_DATA="${robot_test_data}")
 endforeach()
+
+# The Allegro fingertip contact model (θ = π/3 on the tip sphere) from our files and, with
+# ../shared, against the FRoGGeR authors' own grasps (read by tests/bench/paper_trials).
+frogger_add_test(test_fingertip_model
+  SOURCES test_fingertip_model.cpp ${PROJECT_SOURCE_DIR}/tests/bench/paper_trials/paper_trials.cpp
+  LIBS frogger_refine nlohmann_json::nlohmann_json LABELS unit)
+target_include_directories(test_fingertip_model PRIVATE ${PROJECT_SOURCE_DIR}/tests/bench/paper_trials)
