@@ -29,10 +29,20 @@ TEST(GraspRenderer, TiledViewsWithMarkersAsPng) {
   options.view_width = 160;
   options.view_height = 120;
   options.columns = 2;  // four views → 2 × 2
+  // The marker on the side of the sphere away from the palm (the palm hides (-0.04, 0, 0) in
+  // every view), larger than the default so that it covers more than a few pixels at 160 × 120.
+  options.contact_radius_m = 0.008;
   Eigen::Matrix3Xd points(3, 1), normals(3, 1);
-  points.col(0) = Eigen::Vector3d(-0.04, 0.0, 0.0);
-  normals.col(0) = Eigen::Vector3d(1.0, 0.0, 0.0);
+  points.col(0) = Eigen::Vector3d(0.04, 0.0, 0.0);
+  normals.col(0) = Eigen::Vector3d(-1.0, 0.0, 0.0);
   const RgbImage image = render_grasp(scene, *data, points, normals, options);
+  // The same scene without markers: the fingertip sites are red too, so the marker's own pixels
+  // are the difference.
+  const RgbImage bare = render_grasp(scene, *data, Eigen::Matrix3Xd(3, 0), Eigen::Matrix3Xd(3, 0), options);
+  int bare_red = 0;
+  for (size_t i = 0; i + 2 < bare.rgb.size(); i += 3) {
+    if (bare.rgb[i] > 150 && bare.rgb[i + 1] < 60 && bare.rgb[i + 2] < 60) ++bare_red;
+  }
   ASSERT_EQ(image.width, 320);
   ASSERT_EQ(image.height, 240);
   int orange = 0, red = 0;
@@ -44,7 +54,7 @@ TEST(GraspRenderer, TiledViewsWithMarkersAsPng) {
     colours.insert((r << 16) | (g << 8) | b);
   }
   EXPECT_GT(orange, 500);
-  EXPECT_GT(red, 5);
+  EXPECT_GT(red - bare_red, 10);  // the contact marker itself
   EXPECT_GT(colours.size(), 200u);  // shaded geometry, not a flat fill
 
   const std::filesystem::path path = std::filesystem::temp_directory_path() / "frogger_test_render.png";
