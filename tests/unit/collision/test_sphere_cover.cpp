@@ -247,10 +247,14 @@ TEST(MeshCover, EvaluateIsConservativeAndWithinTheBulgeOfTheExactCheck) {
             EXPECT_LE(solver, exact + 1e-9) << where;
           }
           // Within the bulge where the cover is resolved fully; coarser (still below) beyond.
+          // Beyond, the value is the leaf minimum when that is below cover_detail_distance (it
+          // can be, by up to the bulge, while the exact distance is above), else at least
+          // cover_detail_distance (query_sphere_cover's contract).
           if (exact < settings.cover_detail_distance) {
             EXPECT_GE(solver, exact - scene->max_cover_bulge() - 1e-9) << where;
           } else {
-            EXPECT_GE(solver, std::min(settings.cover_detail_distance, exact) - 1e-9) << where;
+            EXPECT_GE(solver, std::min(settings.cover_detail_distance, exact - scene->max_cover_bulge()) - 1e-9)
+                << where;
           }
         } else {
           ++overlapping;
