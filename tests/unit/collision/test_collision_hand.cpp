@@ -67,12 +67,14 @@ TEST_P(HandCollision, GradientsMatchCentralDifferences) {
       const bool overlapping = phi < 0.0;
       // Deep overlaps (beyond what a refinement ever starts from) only need a push-out.
       if (phi < -0.01) continue;
-      Eigen::RowVectorXd fd_row(robot->nq());
+      Eigen::RowVectorXd fd_row(robot->nq()), forward_row(robot->nq()), backward_row(robot->nq());
       std::vector<bool> smooth(static_cast<size_t>(robot->nq()), false);
       for (int j = 0; j < robot->nq(); ++j) {
         ++candidates;
         const double forward = (g_plus(k, j) - g0[k]) / h;
         const double backward = (g0[k] - g_minus(k, j)) / h;
+        forward_row[j] = forward;
+        backward_row[j] = backward;
         fd_row[j] = 0.5 * (forward + backward);
         // A switch of the witness feature (or of the deciding shape) makes a kink.
         smooth[static_cast<size_t>(j)] = std::abs(forward - backward) <= 1e-3 * std::max(1.0, std::abs(forward));
@@ -104,9 +106,18 @@ TEST_P(HandCollision, GradientsMatchCentralDifferences) {
         ++compared;
         if (scene->pairs()[static_cast<size_t>(k)].kind == PairKind::kSelf) ++self_compared;
         // Apart, the value is an exact distance and its gradient exact: errors are ~1e-8 but for
-        // GJK's ~3e-6 on pairs a few micrometres apart.
+        // GJK's ~3e-6 on pairs a few micrometres apart. A kink below the smoothness threshold
+        // (adjacent facets of a mesh cylinder differ by a few degrees: forward and backward
+        // differences 2 % apart were seen) has no derivative to match: there the analytic
+        // value must lie between the one-sided differences (a subgradient). Where they agree
+        // to the tolerance this is the central-difference check itself.
+        const double tolerance = 1e-5 + 1e-4 * std::abs(fd_row[j]);
+        const double low = std::min(forward_row[j], backward_row[j]) - tolerance;
+        const double high = std::max(forward_row[j], backward_row[j]) + tolerance;
+        const double error = dg(k, j) < low ? low - dg(k, j) : (dg(k, j) > high ? dg(k, j) - high : 0.0);
         worst_apart = std::max(worst_apart, std::abs(dg(k, j) - fd_row[j]));
-        EXPECT_NEAR(dg(k, j), fd_row[j], 1e-5 + 1e-4 * std::abs(fd_row[j])) << where << " coordinate " << j;
+        EXPECT_EQ(error, 0.0) << where << " coordinate " << j << ": analytic " << dg(k, j) << ", forward "
+                              << forward_row[j] << ", backward " << backward_row[j];
       }
     }
   }
