@@ -294,12 +294,15 @@ inline Eigen::Matrix3d angle_axis_rotation(const Eigen::Vector3d& omega) {
 }
 
 // What failed, space separated; empty when the grasp passes.
+// `truth` (optional) is the object the grasp is judged against when the scene's object is a
+// defective copy of it (a raw scan with a hole): the refiner saw the copy, the verdict is on the
+// true solid. Without it the scene's own object is the truth.
 inline std::string independent_check(const RefineScene& scene, const RefineResult& result,
-                                     const IndependentRobot& oracle) {
+                                     const IndependentRobot& oracle, const ObjectModel* truth = nullptr) {
   const RobotModel& robot = scene.robot();
   const RefineOptions& options = scene.options();
   const RefineTolerances& tol = options.tolerances;
-  const ObjectModel& object = scene.object();
+  const ObjectModel& object = truth != nullptr ? *truth : scene.object();
   const Primitive* primitive = object.primitive();
   const Eigen::VectorXd& q = result.q;
   std::string failures;

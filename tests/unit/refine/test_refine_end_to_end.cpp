@@ -48,7 +48,9 @@ const test::IndependentRobot& oracle_for(const RobotModel& robot) {
 
 // Runs `trials` trials of the trial loop; every grasp the refiner calls feasible must pass the
 // independent check, and at least `min_converged` of them must converge.
-void run_case(const RefineScenePtr& scene, const std::string& label, int trials, int min_converged) {
+// `truth`: see independent_check (the solid a defective scene object stands for).
+void run_case(const RefineScenePtr& scene, const std::string& label, int trials, int min_converged,
+              const ObjectModel* truth = nullptr) {
   const HeuristicSampler sampler = make_sampler(*scene, test::reproducible_sampler_options());
   RefineWorkspace workspace(scene);
   SamplerWorkspace sampler_workspace(scene->robot());
@@ -61,7 +63,7 @@ void run_case(const RefineScenePtr& scene, const std::string& label, int trials,
     solve_times.insert(solve_times.end(), trial.solve_times_s.begin(), trial.solve_times_s.end());
     if (!trial.feasible) continue;
     ++converged;
-    EXPECT_EQ(test::independent_check(*scene, trial.result, oracle), "")
+    EXPECT_EQ(test::independent_check(*scene, trial.result, oracle, truth), "")
         << label << " seed " << seed << " failed the independent check";
     if (scene->options().method == RefineMethod::kFrogger) {
       EXPECT_GE(trial.result.evaluation.normalized_min_weight, scene->options().min_normalized_min_weight - 1e-5);
@@ -113,8 +115,11 @@ TEST(RefineEndToEnd, AllegroOnRawMeshWithAHole) {
   open.faces = kept;
   const auto object = ObjectModel::from_mesh(open, "open_cylinder");
   ASSERT_FALSE(object->report().watertight);
+  // Judged against the closed cylinder the scan stands for: across the hole the open mesh's
+  // sign jumps (points just inside the opening are ~6 mm from any triangle), so a fingertip
+  // sphere over the hole has no well-defined depth in the open mesh; in the true solid it has.
   run_case(RefineScene::create(test::robot_named("allegro_rh"), object, Eigen::Isometry3d::Identity(), trial_options()),
-           "open_cylinder", 3, 1);
+           "open_cylinder", 3, 1, closed.get());
 }
 
 TEST(RefineEndToEnd, WuMethodOnBox) {
