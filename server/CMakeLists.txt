@@ -25,6 +25,7 @@ add_library(frogger_server_core STATIC
   parse_error_interceptor.cpp
   proto_conversions.cpp
   refine_settings.cpp
+  memory_estimates.cpp
   scene_cache.cpp
   scene_pool.cpp
   server_config.cpp

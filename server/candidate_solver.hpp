@@ -18,6 +18,7 @@
 #include "frogger/v1/frogger.pb.h"
 #include "refine_settings.hpp"
 #include "robot/base_pose.hpp"
+#include "memory_estimates.hpp"
 #include "robot/robot_model.hpp"
 #include "simulation_request.hpp"
 #include "stop_signal.hpp"
@@ -66,6 +67,12 @@ class CandidateSolver {
   /// until one is feasible or job.settings->trial_time_limit_s passes. A trial that ends without
   /// a feasible grasp returns OK with result.feasible() false.
   virtual SolveOutcome generate_trial(const CandidateJob& job, const StopSignal& stop) = 0;
+
+  /// Memory the solver derives from the models (scenes, workspaces) is charged to `budget`
+  /// from now on. Default: the solver keeps nothing worth charging.
+  virtual void use_memory_budget(std::shared_ptr<MemoryBudget> budget) { (void)budget; }
+  /// Frees one unit of that memory that no request is using; false when there is none.
+  virtual bool reclaim_memory() { return false; }
 };
 
 /// The solver of a server built before the refiner exists: every call is UNIMPLEMENTED with a

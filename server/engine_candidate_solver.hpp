@@ -33,6 +33,11 @@ class EngineCandidateSolver final : public CandidateSolver {
   SolveOutcome evaluate(const CandidateJob& job, const StopSignal& stop) override;
   SolveOutcome generate_trial(const CandidateJob& job, const StopSignal& stop) override;
 
+  void use_memory_budget(std::shared_ptr<MemoryBudget> budget) override {
+    scenes_.set_budget(std::move(budget));
+  }
+  bool reclaim_memory() override { return scenes_.evict_one_unused(); }
+
   const SceneCache& scenes() const { return scenes_; }
 
  private:

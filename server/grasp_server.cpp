@@ -84,6 +84,13 @@ GraspServer::GraspServer(ServerConfig config, std::shared_ptr<CandidateSolver> s
       solver_(solver ? std::move(solver) : std::make_shared<UnavailableSolver>()) {
   validate_server_config(config_);
   registry_ = std::make_shared<ModelRegistry>(config_.cache_mb * 1024 * 1024);
+  // One budget: the solver's scenes and workspaces are charged to it, and a registration that
+  // does not fit first frees scenes nobody uses.
+  solver_->use_memory_budget(registry_);
+  registry_->set_reclaimer([solver = std::weak_ptr<CandidateSolver>(solver_)] {
+    const auto alive = solver.lock();
+    return alive && alive->reclaim_memory();
+  });
   pool_ = std::make_shared<WorkerPool>(config_.threads, config_.queue_limit);
   metrics_ = std::make_shared<ServerMetrics>();
   metrics_->set_runtime_sampler([this, registry = registry_, pool = pool_] {
@@ -95,7 +102,8 @@ GraspServer::GraspServer(ServerConfig config, std::shared_ptr<CandidateSolver> s
     const ModelRegistry::Stats stats = registry->stats();
     snapshot.robots_cached = registry->robots().size();
     snapshot.objects_cached = registry->objects().size();
-    snapshot.cache_bytes = stats.evictable_bytes;
+    // Everything charged to --cache-mb: models, builds in flight, scenes and workspaces.
+    snapshot.cache_bytes = stats.evictable_bytes + stats.reserved_bytes + stats.charged_bytes;
     snapshot.pinned_cache_bytes = stats.pinned_bytes;
     snapshot.cache_budget_bytes = registry->budget_bytes();
     snapshot.cache_hits = stats.hits;

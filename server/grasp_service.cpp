@@ -11,6 +11,8 @@
 #include <utility>
 #include <vector>
 
+#include <google/protobuf/unknown_field_set.h>
+
 #include "common/error.hpp"
 #include "error_details.hpp"
 #include "frogger/v1/status_code_name.h"
@@ -88,6 +90,31 @@ void require_model_id(const std::string& id, const char* field) {
 // not start building: at shutdown, queued registrations are dropped instead of delaying exit.
 grpc::Status cancelled_before_build() {
   return {grpc::StatusCode::CANCELLED, "cancelled before the model was built"};
+}
+
+// Polled between a registration's build stages: the client cancelled, or its deadline passed.
+CancelCheck registration_cancelled(grpc::ServerContext* context) {
+  return [context] {
+    return context->IsCancelled() || context->deadline() <= std::chrono::system_clock::now();
+  };
+}
+
+// RefineStream tells a message that does not parse from the end of the stream (the synchronous
+// API's Read returns false for both): protobuf's ParseFrom* clears the message before parsing,
+// so a mark left in its unknown fields before Read survives only when nothing was parsed.
+// (A message gRPC could not even hand to the parser, e.g. one that fails decompression, still
+// reads as the end of the stream.)
+constexpr int kUnreadMarkField = 536870911;  // the largest field number; no real field uses it
+
+void mark_unread(v1::RefineStreamRequest& message) {
+  message.Clear();
+  message.GetReflection()->MutableUnknownFields(&message)->AddVarint(kUnreadMarkField, 1);
+}
+
+bool is_unread(const v1::RefineStreamRequest& message) {
+  const google::protobuf::UnknownFieldSet& unknown = message.GetReflection()->GetUnknownFields(message);
+  return message.item_case() == v1::RefineStreamRequest::ITEM_NOT_SET && unknown.field_count() == 1 &&
+         unknown.field(0).number() == kUnreadMarkField;
 }
 
 grpc::Status resource_exhausted(std::size_t wanted, const WorkerPool& pool) {
@@ -226,6 +253,9 @@ WorkerPool::Job GraspService::make_job(JobKind kind, std::shared_ptr<const Candi
         }
       } catch (const InputError& error) {
         outcome.status = invalid_argument(error.what());
+      } catch (const CacheBudgetError& error) {
+        // The scene or a workspace does not fit the memory budget next to what is in use.
+        outcome.status = grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED, error.what());
       } catch (const std::exception& error) {
         outcome.status = grpc::Status(grpc::StatusCode::INTERNAL,
                                       std::string("solver failed: ") + error.what());
@@ -295,8 +325,11 @@ grpc::Status GraspService::run_batch(
         ++skipped;
         continue;
       }
-      if (outcome->status.error_code() == grpc::StatusCode::UNIMPLEMENTED) {
-        stop->request_stop();  // the server lacks what every candidate needs: the request's answer
+      if (outcome->status.error_code() == grpc::StatusCode::UNIMPLEMENTED ||
+          outcome->status.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED) {
+        // The server lacks what every candidate needs (the engine, or memory for the scene the
+        // candidates share): the request's answer.
+        stop->request_stop();
         return outcome->status;
       }
       set_candidate_error(results->Mutable(static_cast<int>(index)), index, outcome->status,
@@ -324,9 +357,11 @@ grpc::Status GraspService::RegisterRobot(grpc::ServerContext* context,
     const RobotSource source = to_robot_source(*request);
     std::optional<Registration<CachedRobot>> registered;
     try {
-      registered = ctx_.registry->register_robot(source);
+      registered = ctx_.registry->register_robot(source, registration_cancelled(context));
     } catch (const CacheBudgetError& error) {
       return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED, error.what());
+    } catch (const RegistrationCancelled& error) {
+      return grpc::Status(grpc::StatusCode::CANCELLED, error.what());  // DEADLINE_EXCEEDED: handle()
     }
     const Registration<CachedRobot>& registration = *registered;
     log.robot_id = registration.entry.id;
@@ -345,9 +380,11 @@ grpc::Status GraspService::RegisterObject(grpc::ServerContext* context,
     const ObjectSource source = to_object_source(*request);
     std::optional<Registration<CachedObject>> registered;
     try {
-      registered = ctx_.registry->register_object(source);
+      registered = ctx_.registry->register_object(source, registration_cancelled(context));
     } catch (const CacheBudgetError& error) {
       return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED, error.what());
+    } catch (const RegistrationCancelled& error) {
+      return grpc::Status(grpc::StatusCode::CANCELLED, error.what());  // DEADLINE_EXCEEDED: handle()
     }
     const Registration<CachedObject>& registration = *registered;
     log.object_id = registration.entry.id;
@@ -448,7 +485,14 @@ grpc::Status GraspService::RefineStream(
     grpc::ServerReaderWriter<v1::RefineStreamResponse, v1::RefineStreamRequest>* stream) {
   return handle("RefineStream", context, [&](RequestLog& log) {
     v1::RefineStreamRequest message;
-    if (!stream->Read(&message)) return grpc::Status::OK;  // the client sent nothing
+    mark_unread(message);
+    if (!stream->Read(&message)) {
+      if (!is_unread(message)) {
+        return invalid_argument("setup: the first message of the RefineStream is not a valid protobuf "
+                                "RefineStreamRequest (it did not parse)");
+      }
+      return grpc::Status::OK;  // the client sent nothing
+    }
     if (message.item_case() != v1::RefineStreamRequest::kSetup) {
       return invalid_argument("setup: the first message of a RefineStream must be the setup");
     }
@@ -530,7 +574,11 @@ grpc::Status GraspService::RefineStream(
         if (context->IsCancelled() || write_failed) break;
       }
       if (context->IsCancelled() || write_failed) break;
-      if (!stream->Read(&message)) {
+      mark_unread(message);
+      const bool read = stream->Read(&message);
+      // A failed Read is the end of the stream, or a message that is not valid protobuf.
+      const bool unparseable = !read && !is_unread(message);
+      if (!read && !unparseable) {
         window.release();
         break;
       }
@@ -540,6 +588,13 @@ grpc::Status GraspService::RefineStream(
       v1::RefineStreamResponse direct;
       direct.set_candidate_index(candidate_index);
       try {
+        if (unparseable) {
+          // Fault isolation, as for any bad candidate: this message's answer is the error and
+          // the stream reads on (the transport delivered the next message intact).
+          ctx_.logger->warn("request={} method=RefineStream message {} is not valid protobuf",
+                            log.request_id, candidate_index);
+          throw InputError("candidate: not a valid protobuf RefineStreamRequest message (it did not parse)");
+        }
         if (message.item_case() != v1::RefineStreamRequest::kCandidate) {
           throw InputError("candidate: expected a candidate message (the setup comes only once)");
         }

@@ -2,15 +2,20 @@
 // ModelCache: a thread-safe, content-addressed cache of immutable models with
 //   * single flight: concurrent requests for the same missing id build it once, the others wait
 //     for that build (and see its exception if it fails; a failed build is not cached);
-//   * LRU eviction of unpinned entries while their estimated bytes exceed the budget;
-//   * pinned entries (the built-in models), never evicted and not counted against the budget.
-// Values are shared immutable handles (e.g. std::shared_ptr<const RobotModel>), so an evicted
-// model stays alive for the requests still using it.
+//   * LRU eviction of unpinned entries that are not in use while the budget is exceeded;
+//   * pinned entries (the built-in models), never evicted and not counted against the budget;
+//   * one budget for everything: the entries, reservations of builds in flight (reserve) and
+//     memory derived from the entries elsewhere (charge: scenes, workspaces; see SceneCache).
+// Values are shared immutable handles (e.g. std::shared_ptr<const RobotModel>). An entry whose
+// value is in use (the `in_use` predicate: a request or a cached scene still holds it) is not
+// evicted, because evicting it would free nothing; requests that cannot fit are refused
+// instead (reserve/charge return false).
 
 #include <cstddef>
 #include <algorithm>
 #include <cstdint>
 #include <functional>
+#include <iterator>
 #include <future>
 #include <list>
 #include <mutex>
@@ -29,7 +34,12 @@ class ModelCache {
   struct Built {
     Value value;
     std::size_t bytes = 0;
+    /// A reservation (reserve) that the entry replaces: released as the entry is inserted, in
+    /// the same step, so that the entry never has to evict itself to fit.
+    std::size_t reserved = 0;
   };
+  /// True when the value is still used outside the cache (it is then not evicted).
+  using InUse = std::function<bool(const Value&)>;
   using Builder = std::function<Built()>;
 
   struct Lookup {
@@ -42,6 +52,8 @@ class ModelCache {
     std::size_t pinned_entries = 0;
     std::size_t evictable_bytes = 0;
     std::size_t pinned_bytes = 0;
+    std::size_t reserved_bytes = 0;  ///< builds in flight
+    std::size_t charged_bytes = 0;   ///< derived memory charged from outside (charge())
     std::uint64_t hits = 0;
     std::uint64_t misses = 0;
     std::uint64_t evictions = 0;
@@ -55,7 +67,8 @@ class ModelCache {
     bool pinned = false;
   };
 
-  explicit ModelCache(std::size_t budget_bytes) : budget_bytes_(budget_bytes) {}
+  explicit ModelCache(std::size_t budget_bytes, InUse in_use = {})
+      : budget_bytes_(budget_bytes), in_use_(std::move(in_use)) {}
 
   std::size_t budget_bytes() const { return budget_bytes_; }
 
@@ -99,6 +112,7 @@ class ModelCache {
       Built built = build();
       {
         std::lock_guard lock(mutex_);
+        reserved_bytes_ -= std::min(built.reserved, reserved_bytes_);
         insert_locked(id, built.value, built.bytes, /*pinned=*/false);
         in_flight_.erase(id);
       }
@@ -115,19 +129,40 @@ class ModelCache {
   }
 
   /// Sets aside `bytes` of the budget for a model being built (a registration in flight),
-  /// evicting least recently used entries to make room. False (nothing reserved) when the
-  /// reservations already in flight leave no room for it. Pair with release().
+  /// evicting least recently used entries not in use to make room. False (nothing reserved)
+  /// when what cannot be evicted (reservations, charges, entries in use) leaves no room for
+  /// it. Pair with release(), or hand it to the entry (Built::reserved).
   bool reserve(std::size_t bytes) {
     std::lock_guard lock(mutex_);
-    if (bytes > budget_bytes_ || reserved_bytes_ > budget_bytes_ - bytes) return false;
+    if (!make_room_locked(bytes)) return false;
     reserved_bytes_ += bytes;
-    evict_over_budget_locked();
     return true;
   }
 
   void release(std::size_t bytes) {
     std::lock_guard lock(mutex_);
     reserved_bytes_ -= std::min(bytes, reserved_bytes_);
+  }
+
+  /// Charges `bytes` of memory derived from cached models (a scene, a workspace) to the budget,
+  /// evicting as reserve() does. False (nothing charged) when it cannot fit. Pair with
+  /// discharge() when that memory is freed.
+  bool charge(std::size_t bytes) {
+    std::lock_guard lock(mutex_);
+    if (!make_room_locked(bytes)) return false;
+    charged_bytes_ += bytes;
+    return true;
+  }
+
+  void discharge(std::size_t bytes) {
+    std::lock_guard lock(mutex_);
+    charged_bytes_ -= std::min(bytes, charged_bytes_);
+  }
+
+  /// Everything counted against the budget now: unpinned entries, reservations and charges.
+  std::size_t used_bytes() const {
+    std::lock_guard lock(mutex_);
+    return stats_.evictable_bytes + reserved_bytes_ + charged_bytes_;
   }
 
   /// Bytes reserved by registrations in flight.
@@ -166,7 +201,10 @@ class ModelCache {
 
   Stats stats() const {
     std::lock_guard lock(mutex_);
-    return stats_;
+    Stats stats = stats_;
+    stats.reserved_bytes = reserved_bytes_;
+    stats.charged_bytes = charged_bytes_;
+    return stats;
   }
 
  private:
@@ -212,22 +250,49 @@ class ModelCache {
     evict_over_budget_locked();
   }
 
-  // The newest entry is evicted last; if it alone exceeds the budget it goes too (the caller
-  // still holds its value for the current request). Reservations of builds in flight count.
-  void evict_over_budget_locked() {
-    while (stats_.evictable_bytes + reserved_bytes_ > budget_bytes_ && !lru_.empty()) {
-      erase_locked(entries_.find(lru_.back()));
+  bool in_use_locked(const Entry& entry) const { return in_use_ && in_use_(entry.value); }
+
+  // Whether `extra` more bytes fit once every entry not in use were evicted; if so, evicts
+  // least recently used entries not in use until they do.
+  bool make_room_locked(std::size_t extra) {
+    std::size_t fixed = reserved_bytes_ + charged_bytes_;
+    for (const std::string& id : lru_) {
+      const Entry& entry = entries_.at(id);
+      if (in_use_locked(entry)) fixed += entry.bytes;
+    }
+    if (extra > budget_bytes_ || fixed > budget_bytes_ - extra) return false;
+    evict_over_budget_locked(extra);
+    return true;
+  }
+
+  // Evicts from the least recently used end, skipping entries in use, until `extra` more bytes
+  // fit (or nothing evictable is left). Reservations and charges count.
+  void evict_over_budget_locked(std::size_t extra = 0) {
+    const auto over = [&] {
+      return stats_.evictable_bytes + reserved_bytes_ + charged_bytes_ + extra > budget_bytes_;
+    };
+    auto it = lru_.end();
+    while (over() && it != lru_.begin()) {
+      const auto victim = std::prev(it);
+      const auto entry = entries_.find(*victim);
+      if (in_use_locked(entry->second)) {
+        it = victim;
+        continue;
+      }
+      erase_locked(entry);  // `it` stays valid: only the victim's node goes
       ++stats_.evictions;
     }
   }
 
   const std::size_t budget_bytes_;
+  const InUse in_use_;
   mutable std::mutex mutex_;
   std::unordered_map<std::string, Entry> entries_;
   std::list<std::string> lru_;  ///< unpinned ids, most recently used first
   std::vector<std::string> pinned_order_;
   std::unordered_map<std::string, std::shared_future<Value>> in_flight_;
   std::size_t reserved_bytes_ = 0;
+  std::size_t charged_bytes_ = 0;
   Stats stats_;
 };
 

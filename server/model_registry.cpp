@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <map>
+#include <utility>
 
 #include "common/error.hpp"
 #include "content_hash.hpp"
@@ -20,9 +21,12 @@ std::string object_key(const std::string& id) { return "object/" + id; }
 // The convex pieces sent with a mesh, their vertices as read (the simulator takes their hulls;
 // kept in file order so that a client simulating the same files in-process gets the same
 // numbers). qhull checks each: fewer than four non-coplanar points could not be collided.
-std::vector<ConvexPiece> read_convex_pieces(const MeshObjectSource& mesh) {
+std::vector<ConvexPiece> read_convex_pieces(const MeshObjectSource& mesh, const CancelCheck& cancelled) {
   std::vector<ConvexPiece> pieces;
   for (std::size_t i = 0; i < mesh.convex_pieces.size(); ++i) {
+    if (cancelled && cancelled()) {
+      throw RegistrationCancelled("object: the registration was cancelled (client cancelled or deadline passed)");
+    }
     const MeshFileSource& piece = mesh.convex_pieces[i];
     const std::string field = "convex_pieces[" + std::to_string(i) + "]";
     MeshLoadOptions options;
@@ -85,16 +89,6 @@ std::size_t vector_bytes(const std::vector<T>& v) {
   return v.capacity() * sizeof(T);
 }
 
-std::string mebibytes(std::size_t bytes) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%.1f MiB", static_cast<double>(bytes) / (1024.0 * 1024.0));
-  return text;
-}
-
-std::string budget_text(std::size_t budget) {
-  return "the server's model cache budget (--cache-mb: " + mebibytes(budget) + ")";
-}
-
 // What a registration holds while it builds, at least: its upload.
 std::size_t upload_bytes(const RobotSource& source) {
   std::size_t bytes = source.urdf.size() + source.hand_spec.size();
@@ -110,29 +104,48 @@ std::size_t upload_bytes(const ObjectSource& source) {
   return bytes;
 }
 
-// Holds a share of the cache budget while a model builds (registrations in flight count
-// against --cache-mb too).
+// Holds a share of the budget while a model builds (registrations in flight count against
+// --cache-mb too): first what the parse needs, then, once the counts are known, the estimated
+// peak of the build. The finished entry takes the reservation over (hand_over).
 template <typename Cache>
 class BudgetReservation {
  public:
-  BudgetReservation(Cache& cache, std::size_t bytes, const std::string& what) : cache_(cache), bytes_(bytes) {
-    if (bytes_ > cache_.budget_bytes()) {
-      throw CacheBudgetError(what + ": its upload alone (" + mebibytes(bytes_) + ") exceeds " +
-                             budget_text(cache_.budget_bytes()));
-    }
-    if (!cache_.reserve(bytes_)) {
-      throw CacheBudgetError(what + ": registrations in flight already hold " +
-                             mebibytes(cache_.reserved_bytes()) + " of " +
-                             budget_text(cache_.budget_bytes()) + "; retry later");
-    }
-  }
+  BudgetReservation(Cache& cache, const std::function<bool()>& reclaim, std::string what)
+      : cache_(cache), reclaim_(reclaim), what_(std::move(what)) {}
   ~BudgetReservation() { cache_.release(bytes_); }
   BudgetReservation(const BudgetReservation&) = delete;
   BudgetReservation& operator=(const BudgetReservation&) = delete;
 
+  /// Holds `bytes` instead of what it held. CacheBudgetError when they exceed the budget
+  /// (`stage` says what they are for) or do not fit next to what is in use.
+  void hold(std::size_t bytes, const std::string& stage) {
+    const std::size_t budget = cache_.budget_bytes();
+    if (bytes > budget) {
+      throw CacheBudgetError(what_ + ": " + stage + " needs an estimated " + mebibytes(bytes) +
+                             ", more than " + budget_text(budget) +
+                             "; raise --cache-mb or register a smaller model");
+    }
+    cache_.release(std::exchange(bytes_, 0));
+    // Frees scenes nobody uses (and with them the models only they held) until it fits.
+    while (!cache_.reserve(bytes)) {
+      if (!reclaim_ || !reclaim_()) {
+        throw CacheBudgetError(what_ + ": " + stage + " needs an estimated " + mebibytes(bytes) +
+                               " but models, scenes and registrations in use hold " +
+                               mebibytes(cache_.used_bytes()) + " of " + budget_text(budget) +
+                               "; retry later");
+      }
+    }
+    bytes_ = bytes;
+  }
+
+  std::size_t held() const { return bytes_; }
+  std::size_t hand_over() { return std::exchange(bytes_, 0); }
+
  private:
   Cache& cache_;
-  std::size_t bytes_;
+  const std::function<bool()>& reclaim_;
+  std::string what_;
+  std::size_t bytes_ = 0;
 };
 
 // A built model must fit the budget by itself: one that does not would be evicted at once and
@@ -143,6 +156,30 @@ void require_fits(std::size_t model_bytes, std::size_t budget, const std::string
                            ", more than " + budget_text(budget) +
                            "; raise --cache-mb or register a smaller model");
   }
+}
+
+void check_cancelled(const CancelCheck& cancelled, const std::string& what) {
+  if (cancelled && cancelled()) {
+    throw RegistrationCancelled(what + ": the registration was cancelled (client cancelled or deadline passed)");
+  }
+}
+
+// Single flight shares one build among concurrent registrations of the same content. When the
+// builder's own client cancels, the others must not inherit that: they try again (one of them
+// builds). Their own cancellation still ends them.
+template <typename Register>
+auto retrying_cancelled_builds(const CancelCheck& cancelled, Register&& attempt) {
+  for (;;) {
+    try {
+      return attempt();
+    } catch (const RegistrationCancelled&) {
+      if (!cancelled || cancelled()) throw;
+    }
+  }
+}
+
+bool model_in_use(const std::variant<CachedRobot, CachedObject>& value) {
+  return std::visit([](const auto& entry) { return entry.model.use_count() > 1; }, value);
 }
 
 }  // namespace
@@ -206,43 +243,83 @@ std::size_t estimate_memory_bytes(const RobotModel& robot) {
   return bytes;
 }
 
-ModelRegistry::ModelRegistry(std::size_t budget_bytes) : cache_(budget_bytes) {}
+ModelRegistry::ModelRegistry(std::size_t budget_bytes) : cache_(budget_bytes, model_in_use) {}
 
-Registration<CachedRobot> ModelRegistry::register_robot(const RobotSource& source) {
+Registration<CachedRobot> ModelRegistry::register_robot(const RobotSource& source,
+                                                       const CancelCheck& cancelled) {
   const std::string id = robot_content_id(source);
-  auto lookup = cache_.get_or_build(robot_key(id), [&] {
-    const BudgetReservation reservation(cache_, upload_bytes(source), "robot");
-    RobotModelPtr model = RobotModel::from_strings(source.urdf, source.hand_spec,
-                                                   make_mesh_resolver(source), "urdf", "hand_spec");
-    CachedRobot entry{id, model, false, estimate_memory_bytes(*model)};
-    const std::size_t bytes = entry.memory_bytes;
-    require_fits(bytes, cache_.budget_bytes(), "robot");
-    return decltype(cache_)::Built{std::move(entry), bytes};
+  auto lookup = retrying_cancelled_builds(cancelled, [&] {
+    return cache_.get_or_build(robot_key(id), [&] {
+      BudgetReservation reservation(cache_, reclaim_, "robot");
+      const std::size_t upload = upload_bytes(source);
+      reservation.hold(upload, "its upload");
+      reservation.hold(std::min(cache_.budget_bytes(), upload + estimate_mesh_parse_bytes(upload)),
+                       "its upload and parse");
+      check_cancelled(cancelled, "robot");
+      RobotModelPtr model = RobotModel::from_strings(source.urdf, source.hand_spec,
+                                                     make_mesh_resolver(source), "urdf", "hand_spec");
+      check_cancelled(cancelled, "robot");
+      CachedRobot entry{id, model, false, estimate_memory_bytes(*model)};
+      const std::size_t bytes = entry.memory_bytes;
+      require_fits(bytes, cache_.budget_bytes(), "robot");
+      // The entry replaces the reservation; room for it is made first when it is larger.
+      if (bytes > reservation.held()) reservation.hold(bytes, "the built model");
+      return decltype(cache_)::Built{std::move(entry), bytes, reservation.hand_over()};
+    });
   });
   return {std::get<CachedRobot>(lookup.value), !lookup.built_now};
 }
 
-Registration<CachedObject> ModelRegistry::register_object(const ObjectSource& source) {
+Registration<CachedObject> ModelRegistry::register_object(const ObjectSource& source,
+                                                         const CancelCheck& cancelled) {
   const std::string id = object_content_id(source);
-  auto lookup = cache_.get_or_build(object_key(id), [&] {
-    const BudgetReservation reservation(cache_, upload_bytes(source), "object");
-    CachedObject entry;
-    entry.id = id;
-    if (const auto* mesh = std::get_if<MeshObjectSource>(&source)) {
-      MeshLoadOptions options;
-      options.scale = mesh->scale;
-      entry.model = ObjectModel::from_bytes(mesh->bytes, mesh->format, options);
-      entry.name = "mesh";
-      entry.convex_pieces = std::make_shared<const std::vector<ConvexPiece>>(read_convex_pieces(*mesh));
-    } else {
-      const Primitive& primitive = std::get<Primitive>(source);
-      entry.model = ObjectModel::from_primitive(primitive);
-      entry.name = to_string(primitive.shape);
-    }
-    entry.memory_bytes = entry.model->memory_bytes() + convex_pieces_bytes(*entry.convex_pieces);
-    const std::size_t bytes = entry.memory_bytes;
-    require_fits(bytes, cache_.budget_bytes(), "object");
-    return decltype(cache_)::Built{std::move(entry), bytes};
+  auto lookup = retrying_cancelled_builds(cancelled, [&] {
+    return cache_.get_or_build(object_key(id), [&] {
+      BudgetReservation reservation(cache_, reclaim_, "object");
+      CachedObject entry;
+      entry.id = id;
+      if (const auto* mesh = std::get_if<MeshObjectSource>(&source)) {
+        // Stage 1: parse (the counts are unknown until then).
+        // Capped at the whole budget: only the upload itself must fit.
+        const std::size_t upload = upload_bytes(source);
+        reservation.hold(upload, "its upload");
+        reservation.hold(std::min(cache_.budget_bytes(), upload + estimate_mesh_parse_bytes(upload)),
+                         "its upload and parse");
+        check_cancelled(cancelled, "object");
+        MeshLoadOptions options;
+        options.scale = mesh->scale;
+        TriangleMesh soup = read_mesh_bytes(mesh->bytes, mesh->format, options);
+        check_cancelled(cancelled, "object");
+        // Stage 2: refuse a mesh too large to keep, or whose scenes (each builds an FCL BVH of
+        // it) could never fit next to it, before the expensive build.
+        const std::size_t vertices = soup.vertices.size(), triangles = soup.faces.size();
+        const std::size_t model_bytes = estimate_mesh_object_bytes(vertices, triangles);
+        require_fits(model_bytes, cache_.budget_bytes(), "object (" + std::to_string(triangles) + " triangles)");
+        require_fits(model_bytes + estimate_object_bvh_bytes(vertices, triangles), cache_.budget_bytes(),
+                     "object (" + std::to_string(triangles) + " triangles) with the collision BVH of a scene of it");
+        reservation.hold(std::min(cache_.budget_bytes(),
+                                  upload + estimate_mesh_build_peak_bytes(vertices, triangles)),
+                         "its build");
+        check_cancelled(cancelled, "object");
+        MeshLoadOptions unscaled;  // the soup is in metres already
+        entry.model = ObjectModel::from_mesh(std::move(soup), "mesh bytes (" + normalize_format_hint(mesh->format) + ")",
+                                             unscaled);
+        entry.name = "mesh";
+        // Stage 3: the convex pieces.
+        check_cancelled(cancelled, "object");
+        entry.convex_pieces = std::make_shared<const std::vector<ConvexPiece>>(read_convex_pieces(*mesh, cancelled));
+      } else {
+        reservation.hold(sizeof(Primitive), "its upload");
+        const Primitive& primitive = std::get<Primitive>(source);
+        entry.model = ObjectModel::from_primitive(primitive);
+        entry.name = to_string(primitive.shape);
+      }
+      entry.memory_bytes = entry.model->memory_bytes() + convex_pieces_bytes(*entry.convex_pieces);
+      const std::size_t bytes = entry.memory_bytes;
+      require_fits(bytes, cache_.budget_bytes(), "object");
+      if (bytes > reservation.held()) reservation.hold(bytes, "the built model");
+      return decltype(cache_)::Built{std::move(entry), bytes, reservation.hand_over()};
+    });
   });
   return {std::get<CachedObject>(lookup.value), !lookup.built_now};
 }

@@ -9,6 +9,7 @@
 // still holding it.
 
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -17,6 +18,7 @@
 #include <variant>
 #include <vector>
 
+#include "memory_estimates.hpp"
 #include "model_cache.hpp"
 #include "object/object_model.hpp"
 #include "object/primitive.hpp"
@@ -25,12 +27,15 @@
 
 namespace frogger::server {
 
-/// A model that cannot fit the cache budget (alone, or next to the registrations in flight).
-/// The service answers RESOURCE_EXHAUSTED with the message, which states the budget.
-class CacheBudgetError : public std::runtime_error {
+/// A registration stopped because its client cancelled or its deadline passed (the service
+/// answers CANCELLED or DEADLINE_EXCEEDED). Nothing is cached.
+class RegistrationCancelled : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+/// Polled between the build stages of a registration: true stops it (RegistrationCancelled).
+using CancelCheck = std::function<bool()>;
 
 /// What RegisterRobot receives: URDF text, hand spec JSON text and the referenced mesh files.
 struct RobotSource {
@@ -90,7 +95,7 @@ struct Registration {
   bool already_registered = false;  ///< true: nothing was built
 };
 
-class ModelRegistry {
+class ModelRegistry final : public MemoryBudget {
  public:
   using Stats = ModelCache<std::variant<CachedRobot, CachedObject>>::Stats;
 
@@ -99,11 +104,15 @@ class ModelRegistry {
 
   /// Builds (or finds) the robot. Throws InputError (bad URDF, hand spec or missing mesh) with
   /// the engine's message, CacheBudgetError when the model is larger than the whole budget or
-  /// the registrations in flight leave no room for its upload.
-  Registration<CachedRobot> register_robot(const RobotSource& source);
-  /// Builds (or finds) the object. Throws InputError (unreadable mesh, bad dimensions, ...) or
-  /// CacheBudgetError as register_robot.
-  Registration<CachedObject> register_object(const ObjectSource& source);
+  /// what is in use (registrations in flight, models and scenes in use) leaves no room for its
+  /// build, RegistrationCancelled when `cancelled` turns true between build stages.
+  Registration<CachedRobot> register_robot(const RobotSource& source, const CancelCheck& cancelled = {});
+  /// Builds (or finds) the object in stages (parse, then the model, then each convex piece),
+  /// reserving first the parse's estimated memory and, once the mesh's counts are known, its
+  /// estimated built size: a mesh whose model (with the FCL BVH every scene of it builds) would
+  /// exceed the budget is refused before the expensive build. Throws InputError (unreadable
+  /// mesh, bad dimensions, ...), CacheBudgetError or RegistrationCancelled as register_robot.
+  Registration<CachedObject> register_object(const ObjectSource& source, const CancelCheck& cancelled = {});
 
   /// The model with this id (content id or built-in name), or nothing (NOT_FOUND upstream).
   std::optional<CachedRobot> find_robot(const std::string& id);
@@ -120,10 +129,20 @@ class ModelRegistry {
   std::vector<CachedObject> objects() const;
 
   Stats stats() const { return cache_.stats(); }
-  std::size_t budget_bytes() const { return cache_.budget_bytes(); }
+  std::size_t budget_bytes() const override { return cache_.budget_bytes(); }
+
+  // MemoryBudget: memory derived from the models (scenes, workspaces) shares the budget.
+  bool charge(std::size_t bytes) override { return cache_.charge(bytes); }
+  void discharge(std::size_t bytes) override { cache_.discharge(bytes); }
+
+  /// Called (outside any lock) when a registration does not fit: frees one unit of derived
+  /// memory nobody uses (SceneCache::evict_one_unused), false when there is none. Set before
+  /// serving.
+  void set_reclaimer(std::function<bool()> reclaim) { reclaim_ = std::move(reclaim); }
 
  private:
   ModelCache<std::variant<CachedRobot, CachedObject>> cache_;
+  std::function<bool()> reclaim_;
 };
 
 }  // namespace frogger::server

@@ -1,8 +1,15 @@
 #pragma once
 // SceneCache: the ScenePools of the most recently used (robot, object, X_WO, options)
 // combinations. Requests that share them (the usual case: a pipeline sends many batches for one
-// object) reuse the scene and its warm workspaces; the least recently used pool is dropped beyond
-// `capacity` (jobs still running on it keep it alive through their shared_ptr).
+// object) reuse the scene and its warm workspaces.
+//
+// Memory: every scene (its CollisionScene with the object's FCL BVH, the sphere covers and
+// samples: tens of MiB for a 50k-triangle mesh) and every workspace its pool builds is charged
+// to the server's one budget (MemoryBudget, --cache-mb) before it is kept. To make room, pools
+// that no request is using are dropped, least recently used first (and the budget evicts
+// models that nothing uses); a scene or workspace that still cannot fit is refused with
+// CacheBudgetError (RESOURCE_EXHAUSTED upstream). At most `capacity` pools are kept as well.
+// Without a budget (tests), only the count bounds the cache.
 
 #include <cstddef>
 #include <list>
@@ -13,6 +20,7 @@
 
 #include <Eigen/Geometry>
 
+#include "memory_estimates.hpp"
 #include "refine/refine_options.hpp"
 #include "scene_pool.hpp"
 
@@ -21,17 +29,29 @@ namespace frogger::server {
 class SceneCache {
  public:
   explicit SceneCache(std::size_t capacity = 16);
+  ~SceneCache();
+  SceneCache(const SceneCache&) = delete;
+  SceneCache& operator=(const SceneCache&) = delete;
+
+  /// Charges scenes and workspaces to `budget` from now on (null: none). Call before serving.
+  void set_budget(std::shared_ptr<MemoryBudget> budget);
 
   /// The pool for this combination, building the scene on a miss (RefineScene::create: throws
-  /// InputError for options or poses the engine rejects). Thread-safe; concurrent misses on the
-  /// same key may build twice, and one of the two is kept.
+  /// InputError for options or poses the engine rejects; CacheBudgetError when it does not
+  /// fit). Thread-safe; concurrent misses on the same key may build twice, and one is kept.
   std::shared_ptr<ScenePool> get(const RobotModelPtr& robot,
                                  const std::shared_ptr<const ObjectModel>& object,
                                  const Eigen::Isometry3d& X_WO, const RefineOptions& options);
 
+  /// Drops the least recently used pool that no request is using and discharges its bytes.
+  /// False when every cached pool is in use (or there is none).
+  bool evict_one_unused();
+
   std::size_t size() const;
   std::size_t hits() const;
   std::size_t misses() const;
+  /// Bytes charged for the cached pools (scenes, their workspaces and samplers).
+  std::size_t charged_bytes() const;
 
  private:
   struct Entry {
@@ -39,8 +59,15 @@ class SceneCache {
     std::list<std::string>::iterator position;  // in lru_ (front: most recent)
   };
 
+  // Charges `bytes`, dropping unused pools while it does not fit; throws CacheBudgetError
+  // naming `what` and the budget when it still does not.
+  void charge_locked(std::size_t bytes, const std::string& what);
+  bool evict_one_unused_locked();
+  void erase_locked(std::unordered_map<std::string, Entry>::iterator it);
+
   const std::size_t capacity_;
   mutable std::mutex mutex_;
+  std::shared_ptr<MemoryBudget> budget_;
   std::list<std::string> lru_;
   std::unordered_map<std::string, Entry> entries_;
   std::size_t hits_ = 0;

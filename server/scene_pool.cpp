@@ -1,5 +1,6 @@
 #include "scene_pool.hpp"
 
+#include "memory_estimates.hpp"
 #include "refine/trial_loop.hpp"
 
 namespace frogger::server {
@@ -7,7 +8,8 @@ namespace frogger::server {
 SceneWorkspace::SceneWorkspace(const RefineScenePtr& scene)
     : refine(scene), kinematics(scene->robot()) {}
 
-ScenePool::ScenePool(RefineScenePtr scene) : scene_(std::move(scene)) {}
+ScenePool::ScenePool(RefineScenePtr scene, Charge charge)
+    : scene_(std::move(scene)), charge_(std::move(charge)) {}
 
 ScenePool::Lease ScenePool::borrow() {
   {
@@ -17,9 +19,17 @@ ScenePool::Lease ScenePool::borrow() {
       free_.pop_back();
       return Lease(*this, std::move(workspace));
     }
+  }
+  // Charged and built outside the lock: other workers keep borrowing meanwhile.
+  if (charge_) {
+    const std::size_t bytes = workspace_memory_bytes(*scene_);
+    charge_(bytes);  // throws CacheBudgetError: nothing was built
+    charged_ += bytes;
+  }
+  {
+    std::lock_guard lock(mutex_);
     ++built_;
   }
-  // Built outside the lock: other workers keep borrowing meanwhile.
   return Lease(*this, std::make_unique<SceneWorkspace>(scene_));
 }
 
@@ -35,7 +45,15 @@ std::size_t ScenePool::workspaces_built() const {
 
 const HeuristicSampler& ScenePool::sampler() {
   std::lock_guard lock(sampler_mutex_);
-  if (!sampler_) sampler_.emplace(make_sampler(*scene_));
+  if (!sampler_) {
+    HeuristicSampler sampler = make_sampler(*scene_);  // InputError: nothing charged
+    if (charge_) {
+      const std::size_t bytes = sampler_memory_bytes(*scene_);
+      charge_(bytes);
+      charged_ += bytes;
+    }
+    sampler_.emplace(std::move(sampler));
+  }
   return *sampler_;
 }
 

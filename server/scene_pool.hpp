@@ -4,7 +4,15 @@
 // Generate) kept in a free list. A worker borrows one for a candidate and gives it back after,
 // so in steady state no workspace is built per candidate and nothing is allocated per
 // evaluation; the pool grows to the number of workers that use the scene at once.
+//
+// Memory: each workspace the pool builds (and its sampler) is charged first through `charge`
+// (workspace_memory_bytes each), which throws CacheBudgetError when the server's budget has no
+// room; the pool keeps the total it was charged, for the SceneCache to discharge when it drops
+// the pool.
 
+#include <atomic>
+#include <cstddef>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -27,7 +35,11 @@ struct SceneWorkspace {
 
 class ScenePool {
  public:
-  explicit ScenePool(RefineScenePtr scene);
+  /// Charges bytes to the budget or throws CacheBudgetError.
+  using Charge = std::function<void(std::size_t)>;
+
+  /// `charge` null: nothing is charged (tests).
+  explicit ScenePool(RefineScenePtr scene, Charge charge = {});
 
   /// A workspace borrowed from the pool; returned to it when the lease dies.
   class Lease {
@@ -49,7 +61,8 @@ class ScenePool {
     std::unique_ptr<SceneWorkspace> workspace_;
   };
 
-  /// A free workspace, or a new one when all are in use.
+  /// A free workspace, or a new one when all are in use (charged first: CacheBudgetError when
+  /// it does not fit).
   Lease borrow();
 
   /// The heuristic sampler of the scene (method.md §8), built once on first use. Throws
@@ -59,11 +72,16 @@ class ScenePool {
   const RefineScenePtr& scene() const { return scene_; }
   /// Workspaces built so far (borrowed or free).
   std::size_t workspaces_built() const;
+  /// Bytes charged so far through `charge` (workspaces, sampler) plus those added by the owner.
+  std::size_t charged_bytes() const { return charged_.load(); }
+  void add_charged(std::size_t bytes) { charged_ += bytes; }
 
  private:
   void give_back(std::unique_ptr<SceneWorkspace> workspace);
 
   const RefineScenePtr scene_;
+  const Charge charge_;
+  std::atomic<std::size_t> charged_{0};
   mutable std::mutex mutex_;
   std::vector<std::unique_ptr<SceneWorkspace>> free_;
   std::size_t built_ = 0;

@@ -107,7 +107,7 @@ std::string ServerMetrics::render_prometheus() const {
       << "# TYPE frogger_models_cached gauge\n"
       << "frogger_models_cached{kind=\"robot\"} " << runtime.robots_cached << '\n'
       << "frogger_models_cached{kind=\"object\"} " << runtime.objects_cached << '\n';
-  out << "# HELP frogger_cache_bytes Estimated bytes of cached models (pinned: built-ins).\n"
+  out << "# HELP frogger_cache_bytes Estimated bytes charged to --cache-mb: registered models, builds in flight, scenes and workspaces (pinned: built-in models, outside the budget).\n"
       << "# TYPE frogger_cache_bytes gauge\n"
       << "frogger_cache_bytes{pinned=\"false\"} " << runtime.cache_bytes << '\n'
       << "frogger_cache_bytes{pinned=\"true\"} " << runtime.pinned_cache_bytes << '\n';

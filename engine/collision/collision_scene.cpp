@@ -152,4 +152,23 @@ CollisionScene::CollisionScene(RobotModelPtr robot, std::shared_ptr<const Object
   }
 }
 
+namespace {
+template <typename T>
+std::size_t capacity_bytes(const std::vector<T>& v) {
+  return v.capacity() * sizeof(T);
+}
+}  // namespace
+
+std::size_t CollisionScene::memory_bytes() const {
+  std::size_t bytes = sizeof(*this) + capacity_bytes(pairs_) + capacity_bytes(shapes_) +
+                      capacity_bytes(link_shape_ranges_);
+  for (const ShapeCollisionData& shape : shapes_) {
+    bytes += capacity_bytes(shape.surface_samples_G) + capacity_bytes(shape.penetration_samples.fine_G) +
+             capacity_bytes(shape.penetration_samples.group_begin) +
+             capacity_bytes(shape.penetration_samples.group_radius) + capacity_bytes(shape.sphere_cover.nodes);
+  }
+  if (object_geometry_) bytes += object_geometry_bytes(*object_geometry_);
+  return bytes;
+}
+
 }  // namespace frogger

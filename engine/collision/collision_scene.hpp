@@ -4,6 +4,7 @@
 // per-shape data derived from the robot. Shared read-only by the CollisionEvaluators of a
 // request (one per thread).
 
+#include <cstddef>
 #include <memory>
 #include <vector>
 
@@ -93,6 +94,10 @@ class CollisionScene {
   /// World-frame bounding box of the object (m).
   const Eigen::Vector3d& object_aabb_lower_W() const { return object_aabb_lower_W_; }
   const Eigen::Vector3d& object_aabb_upper_W() const { return object_aabb_upper_W_; }
+
+  /// Estimated resident bytes of what this scene owns (pairs, per-shape samples and sphere
+  /// covers, the object's FCL geometry), not counting the robot and object models it shares.
+  std::size_t memory_bytes() const;
 
  private:
   RobotModelPtr robot_;

@@ -1,5 +1,6 @@
 #include "collision/object_geometry.hpp"
 
+#include <algorithm>
 #include <vector>
 
 #include <fcl/geometry/bvh/BVH_model.h>
@@ -53,6 +54,18 @@ std::shared_ptr<fcl::CollisionGeometryd> make_object_geometry(const ObjectModel&
   require(geometry != nullptr, "object '" + object.name() + "': unsupported primitive");
   geometry->computeLocalAABB();
   return geometry;
+}
+
+std::size_t object_geometry_bytes(const fcl::CollisionGeometryd& geometry) {
+  using Bvh = fcl::BVHModel<fcl::OBBRSSd>;
+  const auto* bvh = dynamic_cast<const Bvh*>(&geometry);
+  if (bvh == nullptr) return 256;  // an FCL primitive: the shape object, its AABB and vtable
+  const auto tris = static_cast<std::size_t>(std::max(bvh->num_tris, 0));
+  const auto verts = static_cast<std::size_t>(std::max(bvh->num_vertices, 0));
+  const auto bvs = static_cast<std::size_t>(std::max(bvh->getNumBVs(), 0));
+  // primitive_indices has one entry per triangle; BV splitter and fitter are small objects.
+  return sizeof(Bvh) + verts * sizeof(fcl::Vector3d) + tris * (sizeof(fcl::Triangle) + sizeof(unsigned int)) +
+         bvs * sizeof(fcl::BVNode<fcl::OBBRSSd>) + 512;
 }
 
 }  // namespace frogger

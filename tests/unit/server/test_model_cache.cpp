@@ -1,4 +1,5 @@
-// ModelCache: content-addressed reuse, single flight, LRU eviction under a budget, pinning.
+// ModelCache: content-addressed reuse, single flight, LRU eviction under a budget, pinning,
+// entries in use, reservations and charges of derived memory; SceneCache's charges to it.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -9,6 +10,11 @@
 #include <vector>
 
 #include "model_cache.hpp"
+#include "model_registry.hpp"
+#include "object/object_model.hpp"
+#include "refine/refine_scene.hpp"
+#include "robot/builtin_robots.hpp"
+#include "scene_cache.hpp"
 
 namespace frogger::server {
 namespace {
@@ -146,6 +152,135 @@ TEST(ModelCache, PinnedEntriesAreNeverEvictedNorCounted) {
   EXPECT_EQ(cache.stats().evictable_bytes, 20u);
   EXPECT_EQ(cache.snapshot().front().id, "builtin");
   EXPECT_TRUE(cache.snapshot().front().pinned);
+}
+
+
+// In use: the value is held outside the cache (a request, a cached scene).
+bool held_elsewhere(const std::shared_ptr<const int>& value) { return value.use_count() > 1; }
+
+TEST(ModelCache, EntriesInUseAreNotEvictedAndWhatCannotFitIsRefused) {
+  Cache cache(30, held_elsewhere);
+  const auto a = cache.get_or_build("a", builder(1, 10)).value;  // held: in use
+  cache.get_or_build("b", builder(2, 10));
+  cache.get_or_build("c", builder(3, 10));
+  cache.get_or_build("d", builder(4, 10));  // over budget: b goes, not a (least recent but in use)
+  EXPECT_TRUE(cache.contains("a"));
+  EXPECT_FALSE(cache.contains("b"));
+  // 10 bytes in use (a) + 25 > 30: refused, and nothing is evicted for it.
+  EXPECT_FALSE(cache.charge(25));
+  EXPECT_TRUE(cache.contains("c"));
+  EXPECT_TRUE(cache.contains("d"));
+  // 20 fits once c and d go.
+  ASSERT_TRUE(cache.charge(20));
+  EXPECT_FALSE(cache.contains("c"));
+  EXPECT_FALSE(cache.contains("d"));
+  EXPECT_EQ(cache.stats().charged_bytes, 20u);
+  EXPECT_EQ(cache.used_bytes(), 30u);
+  EXPECT_FALSE(cache.reserve(1));  // full: a in use, the charge
+  cache.discharge(20);
+  EXPECT_TRUE(cache.reserve(20));
+  EXPECT_EQ(cache.stats().reserved_bytes, 20u);
+  cache.release(20);
+  EXPECT_EQ(cache.used_bytes(), 10u);
+}
+
+TEST(ModelCache, AnEntryTakesItsReservationOverWithoutEvictingItself) {
+  Cache cache(30, held_elsewhere);
+  const auto a = cache.get_or_build("a", builder(1, 10)).value;  // in use
+  ASSERT_TRUE(cache.reserve(20));
+  // The build reserved 20 and its entry is 15: inserted in place of the reservation.
+  const auto b = cache.get_or_build("b", [] { return Cache::Built{std::make_shared<const int>(2), 15, 20}; });
+  EXPECT_TRUE(cache.contains("b"));
+  EXPECT_EQ(cache.stats().reserved_bytes, 0u);
+  EXPECT_EQ(cache.used_bytes(), 25u);
+}
+
+// SceneCache charges each scene and each workspace to the registry's budget, drops pools no
+// request uses to make room, and refuses (CacheBudgetError naming the budget) what cannot fit
+// next to the pools in use.
+TEST(SceneCacheBudget, ScenesAndWorkspacesAreChargedToTheOneBudget) {
+  const RobotModelPtr robot = load_builtin_robot("barrett_bh280");
+  const auto object = ObjectModel::from_primitive(Primitive::sphere(0.04));
+  const RefineOptions options;
+  const auto pose = [](double x) {
+    Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+    X_WO.translation() = Eigen::Vector3d(x, 0.0, 0.05);  // above the table
+    return X_WO;
+  };
+  // One scene's size sets the budget: room for two scenes and their workspaces, not three.
+  const std::size_t scene_bytes = scene_memory_bytes(*RefineScene::create(robot, object, pose(0.0), options));
+  const std::size_t workspace_bytes =
+      workspace_memory_bytes(*RefineScene::create(robot, object, pose(0.0), options));
+  auto registry = std::make_shared<ModelRegistry>(2 * (scene_bytes + workspace_bytes) + scene_bytes / 2);
+  SceneCache scenes(16);
+  scenes.set_budget(registry);
+
+  auto first = scenes.get(robot, object, pose(0.0), options);
+  EXPECT_EQ(registry->stats().charged_bytes, scene_bytes);
+  { const ScenePool::Lease lease = first->borrow(); }
+  EXPECT_EQ(registry->stats().charged_bytes, scene_bytes + workspace_bytes);
+  { const ScenePool::Lease lease = first->borrow(); }  // pooled: not charged again
+  EXPECT_EQ(registry->stats().charged_bytes, scene_bytes + workspace_bytes);
+  auto second = scenes.get(robot, object, pose(0.1), options);
+  { const ScenePool::Lease lease = second->borrow(); }
+  EXPECT_EQ(registry->stats().charged_bytes, 2 * (scene_bytes + workspace_bytes));
+  EXPECT_EQ(scenes.charged_bytes(), registry->stats().charged_bytes);
+
+  // Both pools in use: a third scene does not fit.
+  try {
+    scenes.get(robot, object, pose(0.2), options);
+    FAIL() << "a third scene was cached past the budget";
+  } catch (const CacheBudgetError& error) {
+    EXPECT_NE(std::string(error.what()).find("--cache-mb"), std::string::npos) << error.what();
+  }
+  EXPECT_EQ(scenes.size(), 2u);
+
+  // Released by its request, the least recently used pool makes room.
+  first.reset();
+  auto third = scenes.get(robot, object, pose(0.2), options);
+  EXPECT_EQ(scenes.size(), 2u);
+  EXPECT_LE(registry->stats().charged_bytes, registry->budget_bytes());
+  EXPECT_EQ(scenes.charged_bytes(), registry->stats().charged_bytes);
+
+  // A second workspace of a pool in use is refused the same way when nothing can make room.
+  std::vector<ScenePool::Lease> held;
+  bool refused = false;
+  for (int i = 0; i < 10000 && !refused; ++i) {
+    try {
+      held.push_back(third->borrow());
+    } catch (const CacheBudgetError& error) {
+      refused = true;
+      EXPECT_NE(std::string(error.what()).find("workspace"), std::string::npos) << error.what();
+    }
+  }
+  EXPECT_TRUE(refused) << "workspaces were built past the budget";
+  EXPECT_LE(registry->stats().charged_bytes, registry->budget_bytes());
+  held.clear();
+  // Dropping the cache gives everything back.
+  second.reset();
+  third.reset();
+}
+
+TEST(SceneCacheBudget, DroppedPoolsAreDischarged) {
+  const RobotModelPtr robot = load_builtin_robot("barrett_bh280");
+  const auto object = ObjectModel::from_primitive(Primitive::sphere(0.04));
+  auto registry = std::make_shared<ModelRegistry>(std::size_t{1} << 30);
+  {
+    SceneCache scenes(2);
+    scenes.set_budget(registry);
+    for (int i = 0; i < 4; ++i) {
+      Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+      X_WO.translation() = Eigen::Vector3d(0.1 * i, 0.0, 0.05);
+      auto pool = scenes.get(robot, object, X_WO, RefineOptions{});
+      const ScenePool::Lease lease = pool->borrow();
+    }
+    EXPECT_EQ(scenes.size(), 2u);  // the count bound too
+    EXPECT_EQ(scenes.charged_bytes(), registry->stats().charged_bytes);
+    EXPECT_TRUE(scenes.evict_one_unused());
+    EXPECT_EQ(scenes.size(), 1u);
+    EXPECT_EQ(scenes.charged_bytes(), registry->stats().charged_bytes);
+  }
+  EXPECT_EQ(registry->stats().charged_bytes, 0u);
 }
 
 }  // namespace
