@@ -86,9 +86,12 @@ int main(int argc, char** argv) {
     const std::size_t heap_before = heap_bytes();
     std::thread sampler(sample_peak);
     frogger::MeshLoadOptions load;
+    const auto parse_start = std::chrono::steady_clock::now();
     const frogger::TriangleMesh soup = frogger::read_mesh_bytes(source.bytes, source.format, load);
+    const double parse_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - parse_start).count();
     building = false;
     sampler.join();
+    std::printf("parse: %.2f s (%zu bytes)\n", parse_s, source.bytes.size());
     row("parse peak (estimate_mesh_parse_bytes)", estimate_mesh_parse_bytes(source.bytes.size()),
         static_cast<long long>(peak.load() - heap_before), 0);
   }

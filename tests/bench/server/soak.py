@@ -434,8 +434,20 @@ def run_soak(args: argparse.Namespace, server: subprocess.Popen, metrics_port: i
 
     soak = Soak(args, target, robot, objects)
     peaks = {"VmRSS": baseline["VmRSS"], "Threads": baseline["Threads"]}
+    # What the server charges to --cache-mb (frogger_cache_bytes): its peak, and the RSS at
+    # that moment, to tell charged memory from the rest (gRPC buffers, allocator, built-ins).
+    charged = {"peak": 0.0, "pinned": 0.0, "rss_kb_at_peak": 0}
+
+    def scrape_cache_bytes() -> Dict[str, float]:
+        values = {}
+        with urllib.request.urlopen(f"http://127.0.0.1:{metrics_port}/metrics", timeout=5) as page:
+            for line in page.read().decode().splitlines():
+                if line.startswith("frogger_cache_bytes{"):
+                    values[line.split('"')[1]] = float(line.rsplit(" ", 1)[1])
+        return values
 
     def sample() -> None:
+        ticks = 0
         while not soak.stop.wait(0.5):
             try:
                 now = read_proc(server.pid)
@@ -443,6 +455,16 @@ def run_soak(args: argparse.Namespace, server: subprocess.Popen, metrics_port: i
                 return
             for key in peaks:
                 peaks[key] = max(peaks[key], now[key])
+            ticks += 1
+            if ticks % 2 == 0:
+                try:
+                    values = scrape_cache_bytes()
+                except OSError:
+                    continue
+                if values.get("false", 0.0) > charged["peak"]:
+                    charged["peak"] = values["false"]
+                    charged["rss_kb_at_peak"] = now["VmRSS"]
+                charged["pinned"] = values.get("true", charged["pinned"])
 
     threads = [threading.Thread(target=soak.client_loop, args=(args.seed * 1000 + i,))
                for i in range(args.clients)]
@@ -485,6 +507,10 @@ def run_soak(args: argparse.Namespace, server: subprocess.Popen, metrics_port: i
             metrics_text = page.read().decode()
     except OSError:
         metrics_text = ""
+    try:
+        rss_after_kb = read_proc(server.pid)["VmRSS"]
+    except OSError:
+        rss_after_kb = 0
     server.send_signal(signal.SIGTERM)
     try:
         exit_code = server.wait(timeout=60)
@@ -509,7 +535,11 @@ def run_soak(args: argparse.Namespace, server: subprocess.Popen, metrics_port: i
                           "p99": round(percentile(v, 0.99), 4)}
                       for m, v in sorted(stats.latency.items())},
         "rss_mb": {"start": round(baseline["VmRSS"] / 1024, 1),
-                   "peak": round(peaks["VmRSS"] / 1024, 1)},
+                   "peak": round(peaks["VmRSS"] / 1024, 1),
+                   "after": round(rss_after_kb / 1024, 1)},
+        "charged_to_cache_mb": {"peak_mb": round(charged["peak"] / 2**20, 1),
+                                "rss_mb_at_that_peak": round(charged["rss_kb_at_peak"] / 1024, 1),
+                                "pinned_builtins_mb": round(charged["pinned"] / 2**20, 1)},
         "threads": {"start": baseline["Threads"], "peak": peaks["Threads"]},
         "server_alive_after": alive, "final_health": final_health, "final_refine": final_refine,
         "server_exit": exit_code,

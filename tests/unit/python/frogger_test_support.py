@@ -35,9 +35,12 @@ class ServerProcess:
             raise RuntimeError(f"FROGGER_SERVER '{binary}' is not a built frogger-server")
         self.metrics_port: Optional[int] = free_port() if metrics else None
         metrics_address = f"127.0.0.1:{self.metrics_port}" if metrics else "off"
+        # No drain period at teardown (its 5 s default suits Kubernetes, not a test suite)
+        # unless a test asks for one.
+        drain = [] if "--drain-seconds" in extra_args else ["--drain-seconds", "0"]
         self.process = subprocess.Popen(
             [binary, "--address", "127.0.0.1:0", "--threads", str(threads),
-             "--metrics-address", metrics_address, "--log-level", "warn", *extra_args],
+             "--metrics-address", metrics_address, "--log-level", "warn", *drain, *extra_args],
             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         self.port = self._read_port(timeout=30.0)
         self.address = f"127.0.0.1:{self.port}"

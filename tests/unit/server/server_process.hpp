@@ -1,7 +1,10 @@
 #pragma once
 // Starts the real frogger-server executable (FROGGER_SERVER_BINARY) as a child process on an
-// ephemeral loopback port, reading the bound port from its "listening on" line.
+// ephemeral loopback port, reading the bound port from its "listening on" line. Unless the
+// arguments set --drain-seconds, it is 0: SIGTERM at teardown then stops the server at once
+// instead of serving on for the 5 s default drain (test_server_serving checks a real drain).
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -27,6 +30,12 @@ class ServerProcess {
       close(out[1]);
       std::vector<char*> argv{const_cast<char*>(FROGGER_SERVER_BINARY)};
       for (const std::string& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));
+      static char drain_flag[] = "--drain-seconds";
+      static char drain_zero[] = "0";
+      if (std::find(args.begin(), args.end(), std::string(drain_flag)) == args.end()) {
+        argv.push_back(drain_flag);
+        argv.push_back(drain_zero);
+      }
       argv.push_back(nullptr);
       execv(FROGGER_SERVER_BINARY, argv.data());
       _exit(127);

@@ -10,7 +10,11 @@
 //   5. --cache-mb 1 and an 80k-triangle mesh: RESOURCE_EXHAUSTED stating the budget (once OK,
 //      then NOT_FOUND forever);
 // and NaN / ±inf / huge values in every numeric field, wrong lengths, unknown ids, malformed
-// URDFs, hand specs and mesh bytes of every supported format, and a 65 MiB message.
+// URDFs, hand specs and mesh bytes of every supported format, and a 65 MiB message; also
+// (memory and cancellation): a message inside a RefineStream that is not valid protobuf, a
+// mesh whose upload fits --cache-mb but whose built model does not, a scene that does not fit
+// next to its model, scenes of several poses under a budget that holds one, and a large
+// registration whose deadline passes (the server stops building and goes on serving).
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -24,9 +28,14 @@
 #include <limits>
 #include <numbers>
 #include <random>
+#include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include <unistd.h>
+
+#include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>
 
 #include "frogger/client/client.hpp"
@@ -57,6 +66,90 @@ std::string replaced(std::string text, const std::string& from, const std::strin
 
 std::string describe(const grpc::Status& status) {
   return std::to_string(static_cast<int>(status.error_code())) + " " + status.error_message();
+}
+
+// CPU seconds the process `pid` has used (user + system), from /proc.
+double cpu_seconds(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string text;
+  std::getline(stat, text);  // one line
+  const std::size_t close = text.rfind(')');  // the command name may hold spaces
+  if (close == std::string::npos) return -1.0;
+  std::istringstream fields(text.substr(close + 2));
+  std::string field;
+  long long utime = 0, stime = 0;
+  for (int i = 3; i <= 15 && fields >> field; ++i) {
+    if (i == 14) utime = std::stoll(field);
+    if (i == 15) stime = std::stoll(field);
+  }
+  return static_cast<double>(utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
+}
+
+// Seconds from `since` until the server is idle: a 200 ms window in which it used at most
+// 20 ms of CPU (-1 when it is still busy at `timeout`).
+double seconds_until_idle(pid_t pid, Clock::time_point since, std::chrono::seconds timeout) {
+  const auto end = Clock::now() + timeout;
+  double before = cpu_seconds(pid);
+  while (Clock::now() < end) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    const double now = cpu_seconds(pid);
+    if (now - before <= 0.02) return std::chrono::duration<double>(Clock::now() - since).count();
+    before = now;
+  }
+  return -1.0;
+}
+
+// A RefineStream with raw message bytes (no client-side serialization: garbage goes as is);
+// the answers, parsed, and the final status.
+struct RawStream {
+  grpc::Status status;
+  std::vector<v1::RefineStreamResponse> answers;
+};
+
+RawStream raw_refine_stream(const std::shared_ptr<grpc::Channel>& channel, const std::vector<std::string>& messages) {
+  grpc::GenericStub stub(channel);
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(120));
+  grpc::CompletionQueue queue;
+  const auto wait = [&queue](std::intptr_t tag) {
+    void* got = nullptr;
+    bool ok = false;
+    EXPECT_TRUE(queue.Next(&got, &ok));
+    EXPECT_EQ(reinterpret_cast<std::intptr_t>(got), tag);
+    return ok;
+  };
+  const auto tag = [](std::intptr_t value) { return reinterpret_cast<void*>(value); };
+  RawStream result;
+  auto call = stub.PrepareCall(&context, "/frogger.v1.GraspService/RefineStream", &queue);
+  call->StartCall(tag(1));
+  if (wait(1)) {
+    for (const std::string& message : messages) {
+      grpc::Slice slice(message);
+      grpc::ByteBuffer buffer(&slice, 1);
+      call->Write(buffer, tag(2));
+      if (!wait(2)) break;
+    }
+    call->WritesDone(tag(3));
+    wait(3);
+    for (;;) {
+      grpc::ByteBuffer buffer;
+      call->Read(&buffer, tag(4));
+      if (!wait(4)) break;
+      std::vector<grpc::Slice> slices;
+      EXPECT_TRUE(buffer.Dump(&slices).ok());
+      std::string bytes;
+      for (const grpc::Slice& slice : slices) bytes.append(reinterpret_cast<const char*>(slice.begin()), slice.size());
+      EXPECT_TRUE(result.answers.emplace_back().ParseFromString(bytes));
+    }
+  }
+  call->Finish(&result.status, tag(5));
+  wait(5);
+  queue.Shutdown();
+  void* ignored = nullptr;
+  bool ok = false;
+  while (queue.Next(&ignored, &ok)) {
+  }
+  return result;
 }
 
 // --- Meshes ------------------------------------------------------------------------------
@@ -421,6 +514,50 @@ TEST_F(AdversarialServer, OnePoisonedCandidateInAStreamFailsAloneAndTheStreamGoe
     EXPECT_EQ(answers[i].result().q_size(), allegro_.coordinate_names_size());
   }
   expect_alive("a poisoned stream candidate");
+}
+
+// A message that is not valid protobuf inside a RefineStream is that message's error (its
+// index, INVALID_ARGUMENT saying it did not parse) and the stream goes on; it used to end the
+// stream with OK as if the client had finished. As the first message, it ends the stream with
+// INVALID_ARGUMENT naming the setup.
+TEST_F(AdversarialServer, AnUnparseableMessageInAStreamFailsAloneAndTheStreamGoesOn) {
+  v1::RefineStreamRequest setup;
+  setup.mutable_setup()->set_robot_id("allegro_rh");
+  setup.mutable_setup()->set_object_id("sphere");
+  *setup.mutable_setup()->mutable_options() = fast_options();
+  v1::RefineStreamRequest candidate;
+  *candidate.mutable_candidate() = good_candidate();
+  const std::string garbage("\xff\xff\xff\xff", 4);  // a truncated field tag
+  v1::RefineStreamRequest probe;
+  ASSERT_FALSE(probe.ParseFromString(garbage));
+  const RawStream stream = raw_refine_stream(
+      channel_, {setup.SerializeAsString(), candidate.SerializeAsString(), garbage, candidate.SerializeAsString()});
+  EXPECT_TRUE(stream.status.ok()) << describe(stream.status);
+  ASSERT_EQ(stream.answers.size(), 3u);
+  std::vector<bool> seen(3, false);
+  for (const v1::RefineStreamResponse& answer : stream.answers) {
+    ASSERT_LT(answer.candidate_index(), 3u);
+    EXPECT_FALSE(seen[answer.candidate_index()]) << "answered twice: " << answer.candidate_index();
+    seen[answer.candidate_index()] = true;
+    if (answer.candidate_index() == 1) {
+      ASSERT_TRUE(answer.has_error()) << "the unparseable message got a result";
+      EXPECT_EQ(answer.error().code(), static_cast<int>(grpc::StatusCode::INVALID_ARGUMENT));
+      EXPECT_NE(answer.error().message().find("not a valid protobuf"), std::string::npos) << answer.error().message();
+    } else {
+      ASSERT_TRUE(answer.has_result()) << answer.candidate_index() << ": " << answer.error().message();
+      EXPECT_EQ(answer.result().q_size(), allegro_.coordinate_names_size());
+    }
+  }
+
+  const RawStream first = raw_refine_stream(channel_, {garbage, candidate.SerializeAsString()});
+  EXPECT_EQ(first.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << describe(first.status);
+  EXPECT_NE(first.status.error_message().find("setup"), std::string::npos) << first.status.error_message();
+  EXPECT_TRUE(first.answers.empty());
+  // No message at all is still a clean, empty stream.
+  const RawStream empty = raw_refine_stream(channel_, {});
+  EXPECT_TRUE(empty.status.ok()) << describe(empty.status);
+  EXPECT_TRUE(empty.answers.empty());
+  expect_alive("unparseable stream messages");
 }
 
 // Observation 4: never OK-and-empty; the duration is refused before any time conversion.
@@ -825,6 +962,144 @@ TEST(AdversarialServerBudget, AModelLargerThanTheCacheBudgetIsResourceExhausted)
   v1::ObjectInfo info;
   grpc::ClientContext c3;
   EXPECT_TRUE(stub->GetObject(&c3, get, &info).ok());
+  EXPECT_EQ(server.terminate(std::chrono::seconds(20)), 0);
+}
+
+// A mesh whose upload fits the budget but whose built model does not (with the FCL BVH each
+// scene of it builds): refused at registration with RESOURCE_EXHAUSTED stating the budget,
+// before the expensive build, and the server goes on.
+TEST(AdversarialServerBudget, AMeshWhoseUploadFitsButWhoseBuiltModelDoesNotIsResourceExhausted) {
+  ServerProcess server(server_args("8"));
+  ASSERT_FALSE(server.target().empty());
+  auto stub = v1::GraspService::NewStub(grpc::CreateChannel(server.target(), grpc::InsecureChannelCredentials()));
+  const std::string mesh = uv_sphere_obj(100, 101, 0.05);  // 20 000 triangles
+  ASSERT_LT(mesh.size(), std::size_t{1} << 20);           // the upload: well inside 8 MiB
+  v1::RegisterObjectRequest request;
+  request.mutable_mesh()->set_data(mesh);
+  request.mutable_mesh()->set_format("obj");
+  v1::RegisterObjectResponse response;
+  grpc::ClientContext c1;
+  const grpc::Status status = stub->RegisterObject(&c1, request, &response);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << describe(status);
+  EXPECT_NE(status.error_message().find("--cache-mb: 8.0 MiB"), std::string::npos) << status.error_message();
+  EXPECT_NE(status.error_message().find("triangles) with the collision BVH"), std::string::npos) << status.error_message();
+  EXPECT_EQ(status.error_message().find("upload"), std::string::npos) << status.error_message();
+  // Nothing was kept, and a small model still registers and serves.
+  v1::ListModelsResponse models;
+  grpc::ClientContext c2;
+  ASSERT_TRUE(stub->ListModels(&c2, v1::ListModelsRequest(), &models).ok());
+  for (const v1::ObjectInfo& object : models.objects()) EXPECT_TRUE(object.builtin()) << object.object_id();
+  request.mutable_mesh()->set_data(kCubeObj);
+  grpc::ClientContext c3;
+  EXPECT_TRUE(stub->RegisterObject(&c3, request, &response).ok());
+  EXPECT_EQ(server.terminate(std::chrono::seconds(20)), 0);
+}
+
+// Scenes are charged to the same budget as the models: a scene that cannot fit next to its
+// model is RESOURCE_EXHAUSTED naming the budget (not NOT_FOUND, not an OK answer past the
+// budget); under a budget with room for one scene, requests at several object poses (one scene
+// each) all succeed, each evicting the scene before it.
+TEST(AdversarialServerBudget, ScenesAreChargedToTheCacheBudget) {
+  const std::string mesh = uv_sphere_obj(100, 101, 0.05);  // 20 000 triangles: ~6 MiB model, ~17 MiB scene
+  const auto refine_at = [](v1::GraspService::Stub& stub, const std::string& object_id, double x,
+                            const v1::RobotInfo& allegro) {
+    v1::RefineRequest request;
+    request.set_robot_id("allegro_rh");
+    request.set_object_id(object_id);
+    request.mutable_options()->set_max_evaluations(5);
+    request.mutable_object_pose()->mutable_position()->set_x(x);
+    request.mutable_object_pose()->mutable_orientation()->set_w(1.0);
+    v1::Candidate* candidate = request.add_candidates();
+    for (int i = 0; i < allegro.nominal_q_size(); ++i) candidate->mutable_q()->add_values(allegro.nominal_q(i));
+    candidate->mutable_q()->set_values(2, 0.15);
+    v1::RefineResponse response;
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+    grpc::Status status = stub.Refine(&context, request, &response);
+    if (status.ok() && (response.results_size() != 1 || response.results(0).has_error())) {
+      status = grpc::Status(grpc::StatusCode::UNKNOWN, response.results_size() == 1 ? response.results(0).error().message() : "no result");
+    }
+    return status;
+  };
+  for (const auto& [cache_mb, fits] : {std::pair<std::string, bool>{"20", false}, {"36", true}}) {
+    SCOPED_TRACE("--cache-mb " + cache_mb);
+    ServerProcess server(server_args(cache_mb));
+    ASSERT_FALSE(server.target().empty());
+    auto stub = v1::GraspService::NewStub(grpc::CreateChannel(server.target(), grpc::InsecureChannelCredentials()));
+    v1::RobotInfo allegro;
+    {
+      grpc::ClientContext context;
+      v1::GetRobotRequest get;
+      get.set_robot_id("allegro_rh");
+      ASSERT_TRUE(stub->GetRobot(&context, get, &allegro).ok());
+    }
+    v1::RegisterObjectRequest request;
+    request.mutable_mesh()->set_data(mesh);
+    request.mutable_mesh()->set_format("obj");
+    v1::RegisterObjectResponse registered;
+    grpc::ClientContext c1;
+    const grpc::Status registration = stub->RegisterObject(&c1, request, &registered);
+    ASSERT_TRUE(registration.ok()) << describe(registration);
+    if (!fits) {
+      const grpc::Status status = refine_at(*stub, registered.object_id(), 0.0, allegro);
+      EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << describe(status);
+      EXPECT_NE(status.error_message().find("--cache-mb: 20.0 MiB"), std::string::npos) << status.error_message();
+      EXPECT_NE(status.error_message().find("scene"), std::string::npos) << status.error_message();
+    } else {
+      for (int pose = 0; pose < 4; ++pose) {
+        const grpc::Status status = refine_at(*stub, registered.object_id(), 0.001 * pose, allegro);
+        EXPECT_TRUE(status.ok()) << "pose " << pose << ": " << describe(status);
+      }
+    }
+    // The model stays registered and a built-in scene still serves.
+    v1::GetObjectRequest get;
+    get.set_object_id(registered.object_id());
+    v1::ObjectInfo info;
+    grpc::ClientContext c2;
+    EXPECT_TRUE(stub->GetObject(&c2, get, &info).ok());
+    EXPECT_TRUE(refine_at(*stub, "sphere", 0.0, allegro).ok());
+    EXPECT_EQ(server.terminate(std::chrono::seconds(20)), 0);
+  }
+}
+
+// In-flight registrations can be cancelled: a 400 000-triangle mesh whose deadline passes
+// while it builds answers DEADLINE_EXCEEDED, and the server stops building at the next stage
+// boundary (parse, counts, model, convex pieces) instead of finishing a build nobody waits
+// for; it is idle well before a full build of the same mesh would end, and it goes on serving.
+TEST(AdversarialServerCancel, ARegistrationWhoseDeadlinePassesStopsBuildingAndTheServerGoesOn) {
+  ServerProcess server(server_args("2048"));
+  ASSERT_FALSE(server.target().empty());
+  grpc::ChannelArguments args;
+  args.SetMaxSendMessageSize(-1);
+  auto stub = v1::GraspService::NewStub(
+      grpc::CreateCustomChannel(server.target(), grpc::InsecureChannelCredentials(), args));
+  const std::string mesh = uv_sphere_obj(400, 501, 0.05);  // 400 800 triangles, ~17 MB of OBJ
+  v1::RegisterObjectRequest request;
+  request.mutable_mesh()->set_data(mesh);
+  request.mutable_mesh()->set_format("obj");
+  v1::RegisterObjectResponse response;
+  ASSERT_GT(seconds_until_idle(server.pid(), Clock::now(), std::chrono::seconds(30)), 0.0) << "busy before the test";
+
+  const auto start = Clock::now();
+  grpc::ClientContext cancelled;
+  cancelled.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(400));
+  const grpc::Status status = stub->RegisterObject(&cancelled, request, &response);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << describe(status);
+  const double idle_after = seconds_until_idle(server.pid(), start, std::chrono::seconds(60));
+  ASSERT_GT(idle_after, 0.0) << "the server was still busy a minute after the deadline";
+
+  // The same registration with time to finish: nothing of the cancelled one was cached, so it
+  // builds from the start; its time is what the cancelled one would have cost.
+  const auto full_start = Clock::now();
+  grpc::ClientContext patient;
+  patient.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(300));
+  const grpc::Status full = stub->RegisterObject(&patient, request, &response);
+  const double full_s = std::chrono::duration<double>(Clock::now() - full_start).count();
+  ASSERT_TRUE(full.ok()) << describe(full);
+  EXPECT_FALSE(response.already_registered());
+  std::printf("cancelled registration: idle %.2f s after its start; a full build took %.2f s\n", idle_after, full_s);
+  EXPECT_LT(idle_after, 0.6 * full_s) << "the cancelled build ran on (idle after " << idle_after
+                                      << " s; a full build takes " << full_s << " s)";
   EXPECT_EQ(server.terminate(std::chrono::seconds(20)), 0);
 }
 
