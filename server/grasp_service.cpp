@@ -103,18 +103,22 @@ CancelCheck registration_cancelled(grpc::ServerContext* context) {
 // API's Read returns false for both): protobuf's ParseFrom* clears the message before parsing,
 // so a mark left in its unknown fields before Read survives only when nothing was parsed.
 // (A message gRPC could not even hand to the parser, e.g. one that fails decompression, still
-// reads as the end of the stream.)
+// reads as the end of the stream; so would bytes crafted to hold exactly the mark before
+// failing, which can only end the sender's own stream early.)
 constexpr int kUnreadMarkField = 536870911;  // the largest field number; no real field uses it
+constexpr std::uint64_t kUnreadMarkValue = 0x66726f6767657221;  // "frogger!"
 
 void mark_unread(v1::RefineStreamRequest& message) {
   message.Clear();
-  message.GetReflection()->MutableUnknownFields(&message)->AddVarint(kUnreadMarkField, 1);
+  message.GetReflection()->MutableUnknownFields(&message)->AddVarint(kUnreadMarkField, kUnreadMarkValue);
 }
 
 bool is_unread(const v1::RefineStreamRequest& message) {
   const google::protobuf::UnknownFieldSet& unknown = message.GetReflection()->GetUnknownFields(message);
   return message.item_case() == v1::RefineStreamRequest::ITEM_NOT_SET && unknown.field_count() == 1 &&
-         unknown.field(0).number() == kUnreadMarkField;
+         unknown.field(0).number() == kUnreadMarkField &&
+         unknown.field(0).type() == google::protobuf::UnknownField::TYPE_VARINT &&
+         unknown.field(0).varint() == kUnreadMarkValue;
 }
 
 grpc::Status resource_exhausted(std::size_t wanted, const WorkerPool& pool) {

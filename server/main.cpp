@@ -8,8 +8,8 @@
 //      (queued registrations are dropped, see GraspService);
 //   3. exit 0.
 // A second SIGTERM or SIGINT at any point exits at once (status 128 + signal). If handlers are
-// still busy 5 s after the cancellation (a registration deep in a mesh build cannot be
-// interrupted), the process exits 1 without waiting for them.
+// still busy 5 s after the cancellation (a cancelled registration stops only at the end of its
+// current build stage, see ModelRegistry), the process exits 1 without waiting for them.
 
 #include <atomic>
 #include <chrono>

@@ -81,14 +81,19 @@ TEST_F(EngineSolver, SceneCacheEvictsTheLeastRecentlyUsed) {
   Eigen::Isometry3d shifted = Eigen::Isometry3d::Identity();
   shifted.translation().x() = 0.01;
   const auto a = cache.get(robot_, sphere_, Eigen::Isometry3d::Identity(), options);
-  const auto b = cache.get(robot_, box_, Eigen::Isometry3d::Identity(), options);
-  EXPECT_NE(a, b);
+  // Only pools no request holds are evicted (evicting one in use would free nothing): b is
+  // watched, not held.
+  std::weak_ptr<ScenePool> b = cache.get(robot_, box_, Eigen::Isometry3d::Identity(), options);
+  EXPECT_NE(a, b.lock());
   EXPECT_EQ(cache.get(robot_, sphere_, Eigen::Isometry3d::Identity(), options), a);  // a most recent
   const auto c = cache.get(robot_, sphere_, shifted, options);                        // evicts b
   EXPECT_NE(c, a);
   EXPECT_EQ(cache.size(), 2u);
+  EXPECT_TRUE(b.expired());
   EXPECT_EQ(cache.get(robot_, sphere_, Eigen::Isometry3d::Identity(), options), a);
-  EXPECT_NE(cache.get(robot_, box_, Eigen::Isometry3d::Identity(), options), b);  // rebuilt
+  EXPECT_NE(cache.get(robot_, box_, Eigen::Isometry3d::Identity(), options), nullptr);  // rebuilt
+  // Pools in use stay past the count until their requests let go: a and c are held.
+  EXPECT_EQ(cache.size(), 3u);
   RefineOptions other = options;
   other.friction_coefficient = 0.5;
   EXPECT_NE(scene_key(robot_.get(), sphere_.get(), Eigen::Isometry3d::Identity(), options),
