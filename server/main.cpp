@@ -23,6 +23,7 @@
 #include <string>
 #include <variant>
 
+#include <malloc.h>
 #include <pthread.h>
 
 #include "engine_candidate_solver.hpp"
@@ -41,6 +42,15 @@ int main(int argc, char** argv) {
     return exit_request->exit_code;
   }
   const ServerConfig& config = std::get<ServerConfig>(parsed);
+
+  // glibc's allocator, set so that freed model and scene memory goes back to the system (unless
+  // the MALLOC_* environment variables say otherwise): by default the mmap threshold grows to
+  // the largest block freed, so after the first evicted scene the multi-MiB arrays of BVHs and
+  // distance fields come from arenas that keep them, one arena per thread up to 8 per core.
+  // A 180 s soak under --cache-mb 64 peaked at 494 MB RSS that way, at 162 MB with a fixed
+  // 256 KiB threshold and 4 arenas (README, Soak).
+  if (std::getenv("MALLOC_MMAP_THRESHOLD_") == nullptr) mallopt(M_MMAP_THRESHOLD, 256 * 1024);
+  if (std::getenv("MALLOC_ARENA_MAX") == nullptr) mallopt(M_ARENA_MAX, 4);
 
   // Block the stop signals in every thread (threads inherit the mask), so that only the sigwait
   // below receives them, at a point where shutting down is safe.
