@@ -10,7 +10,9 @@
 #include <vector>
 
 #include "model_cache.hpp"
+#include "collision/object_geometry.hpp"
 #include "model_registry.hpp"
+#include "object/primitive_mesh.hpp"
 #include "object/object_model.hpp"
 #include "refine/refine_scene.hpp"
 #include "robot/builtin_robots.hpp"
@@ -281,6 +283,22 @@ TEST(SceneCacheBudget, DroppedPoolsAreDischarged) {
     EXPECT_EQ(scenes.charged_bytes(), registry->stats().charged_bytes);
   }
   EXPECT_EQ(registry->stats().charged_bytes, 0u);
+}
+
+// The estimate registration uses before any scene exists (from the mesh's counts) is what a
+// scene's FCL BVH of that mesh then takes (from FCL's own counts: one BV per node, 2·F − 1).
+TEST(SceneCacheBudget, TheBvhEstimateFromCountsMatchesTheBuiltBvh) {
+  const auto object = ObjectModel::from_mesh(
+      tessellate(Primitive::ellipsoid(Eigen::Vector3d(0.05, 0.03, 0.02)), 0.004), "ellipsoid", MeshLoadOptions{});
+  ASSERT_EQ(object->primitive(), nullptr);
+  const RobotModelPtr robot = load_builtin_robot("barrett_bh280");
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  X_WO.translation().z() = 0.05;
+  const RefineScenePtr scene = RefineScene::create(robot, object, X_WO, RefineOptions{});
+  const auto& geometry = *scene->collision_scene()->object_geometry();
+  const std::size_t from_counts = estimate_object_bvh_bytes(object->mesh().vertices.size(), object->mesh().faces.size());
+  EXPECT_EQ(object_geometry_bytes(geometry), from_counts);
+  EXPECT_GT(scene_memory_bytes(*scene), from_counts);  // plus the robot's samples and covers
 }
 
 }  // namespace
