@@ -178,8 +178,10 @@ CommandLineResult parse_command_line(int argc, const char* const* argv,
   add(app.add_option("--threads", cli.threads, "worker threads refining candidates"),
       [&](ServerConfig& c) { c.threads = cli.threads; });
   add(app.add_option("--cache-mb", cli.cache_mb,
-                     "memory budget of registered models (MiB); least recently used models are "
-                     "evicted beyond it, built-in models are never evicted"),
+                     "memory budget (MiB) of registered models, registrations in flight and the "
+                     "scenes and workspaces derived from any model; what no request uses is "
+                     "evicted least recently used first, what cannot fit is RESOURCE_EXHAUSTED; "
+                     "built-in models are never evicted and not counted"),
       [&](ServerConfig& c) { c.cache_mb = cli.cache_mb; });
   add(app.add_option("--max-message-mb", cli.max_message_mb, "largest gRPC message (MiB)"),
       [&](ServerConfig& c) { c.max_message_mb = cli.max_message_mb; });
