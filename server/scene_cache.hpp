@@ -9,7 +9,9 @@
 // that no request is using are dropped, least recently used first (and the budget evicts
 // models that nothing uses); a scene or workspace that still cannot fit is refused with
 // CacheBudgetError (RESOURCE_EXHAUSTED upstream). At most `capacity` pools are kept as well.
-// Without a budget (tests), only the count bounds the cache.
+// Without a budget (tests), only the count bounds the cache. A pool charges its workspaces
+// through the cache that made it, so pools must not outlive their cache (EngineCandidateSolver
+// owns the cache, and every job holds the solver).
 
 #include <cstddef>
 #include <list>
