@@ -8,10 +8,12 @@ add_library(frogger_sim STATIC
   mjcf_writer.cpp
   sim_scene.cpp
   squeeze.cpp
+  grasp_force_qp.cpp
+  grasp_controller.cpp
   grasp_simulation.cpp
   grasp_gltf_export.cpp)
 target_link_libraries(frogger_sim
-  PUBLIC frogger_common frogger_robot frogger_object mujoco::mujoco
+  PUBLIC frogger_common frogger_robot frogger_object frogger_metrics mujoco::mujoco
   PRIVATE frogger_warnings assimp::assimp)
 
 # Offscreen pictures: OSMesa (Mesa's software OpenGL) and libpng; left out when either is

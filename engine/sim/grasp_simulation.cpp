@@ -9,6 +9,9 @@
 #include <string>
 #include <vector>
 
+#include <memory>
+
+#include "sim/grasp_controller.hpp"
 #include "sim/squeeze.hpp"
 
 namespace frogger {
@@ -27,17 +30,24 @@ double rotation_angle(const Eigen::Matrix3d& R) {
   return Eigen::AngleAxisd(R).angle();
 }
 
-// One simulated episode on its own mjData. Gravity acts on the object only, as an external
-// force at its centre of mass: the hand is gravity-compensated (as a real controller is) and
-// the shared model is never modified.
+// One simulated episode on its own mjData. Gravity acts through external forces at centres of
+// mass, so the shared model is never modified: on the object always; on the hand links the
+// fingers move only under the grasp controller (which compensates it, as the paper's does);
+// the servo-squeeze hand is gravity-free (ideally compensated). The base and an arm are held
+// by the kinematic base target (perfect arm tracking).
 class Episode {
  public:
   Episode(const SimScene& scene, const SimulationStop& should_stop)
       : scene_(scene), model_(scene.model()), data_(scene.make_data()), q_star_(scene.spec().q),
         should_stop_(should_stop) {
     const SimSceneSpec& spec = scene.spec();
-    q_squeeze_ = squeeze_configuration(*spec.robot, spec.q, spec.R_ref, *spec.object, spec.X_WO,
-                                       spec.options.squeeze_depth_m);
+    if (spec.options.pickup_controller == PickupController::kGraspController) {
+      controller_ = std::make_unique<GraspController>(scene);
+      controller_->hold_current_pose(*data_);  // until the grasp has settled
+    } else {
+      q_squeeze_ = squeeze_configuration(*spec.robot, spec.q, spec.R_ref, *spec.object, spec.X_WO,
+                                         spec.options.squeeze_depth_m);
+    }
     target0_ = Eigen::Isometry3d::Identity();
     target0_.translation() = Eigen::Map<const Eigen::Vector3d>(data_->mocap_pos + 3 * scene.base_target_mocap());
     const mjtNum* quat = data_->mocap_quat + 4 * scene.base_target_mocap();
@@ -50,8 +60,12 @@ class Episode {
   mjData& data() { return *data_; }
   double time() const { return data_->time; }
 
-  // Servo targets between q* and q_squeeze (fraction 0..1).
+  // Servo targets between q* and q_squeeze (fraction 0..1); the grasp controller's force ramp.
   void set_squeeze(double fraction) {
+    if (controller_) {
+      ramp_ = fraction;
+      return;
+    }
     for (int c = 0; c < static_cast<int>(q_star_.size()); ++c) {
       const int a = scene_.coordinate_actuator(c);
       if (a >= 0) data_->ctrl[a] = q_star_[c] + fraction * (q_squeeze_[c] - q_star_[c]);
@@ -61,6 +75,12 @@ class Episode {
   void set_gravity(const Eigen::Vector3d& g) {
     mjtNum* force = data_->xfrc_applied + 6 * scene_.object_body();
     for (int i = 0; i < 3; ++i) force[i] = object_mass_ * g[i];
+    gravity_ = g;
+    if (controller_ && scene_.spec().options.controller_hand_gravity) {
+      for (int b : controller_->hand_bodies()) {
+        for (int i = 0; i < 3; ++i) data_->xfrc_applied[6 * b + i] = model_.body_mass[b] * g[i];
+      }
+    }
   }
 
   // Base target displaced by δp and turned by δθ (rotation vector) about the palm origin.
@@ -78,7 +98,14 @@ class Episode {
 
   // One step; false when MuJoCo diverged.
   bool step() {
-    mj_step(&model_, data_.get());
+    if (controller_) {
+      // The controller reads the state after mj_step1's kinematics and velocities.
+      mj_step1(&model_, data_.get());
+      controller_->control(*data_, gravity_, scene_.spec().options.controller_hand_gravity, ramp_);
+      mj_step2(&model_, data_.get());
+    } else {
+      mj_step(&model_, data_.get());
+    }
     if (data_->warning[mjWARN_BADQACC].number > 0) return false;
     for (int i = 0; i < model_.nq; ++i) {
       if (!std::isfinite(data_->qpos[i])) return false;
@@ -111,6 +138,22 @@ class Episode {
     run(o.squeeze_time_s, [&](double t) { set_squeeze(smooth_step(t / o.squeeze_time_s)); }, [] { return true; });
     set_squeeze(1.0);
     run(o.settle_time_s, [](double) {}, [] { return true; });
+    if (controller_) controller_->hold_current_pose(*data_);
+  }
+
+  // Deepest hand–object penetration among MuJoCo's current contacts (m, ≥ 0).
+  double penetration() const {
+    double deepest = 0.0;
+    for (int k = 0; k < data_->ncon; ++k) {
+      const mjContact& contact = data_->contact[k];
+      const int b1 = model_.geom_bodyid[contact.geom1];
+      const int b2 = model_.geom_bodyid[contact.geom2];
+      const int object = scene_.object_body();
+      if ((b1 == object && scene_.is_robot_body(b2)) || (b2 == object && scene_.is_robot_body(b1))) {
+        deepest = std::max(deepest, -contact.dist);
+      }
+    }
+    return deepest;
   }
 
   bool unstable() const { return unstable_; }
@@ -145,16 +188,20 @@ class Episode {
   Eigen::Vector3d pivot_;
   double object_mass_ = 0.0;
   bool unstable_ = false;
+  std::unique_ptr<GraspController> controller_;
+  Eigen::Vector3d gravity_ = Eigen::Vector3d::Zero();
+  double ramp_ = 0.0;
 };
 
 ShakyPickupResult shaky_pickup(const SimScene& scene, const SimulationStop& should_stop, int& fingertips_in_contact,
-                               double& squeeze_drift, double& simulated_time) {
+                               double& squeeze_drift, double& penetration, double& simulated_time) {
   const SimOptions& o = scene.spec().options;
   Episode episode(scene, should_stop);
   const Eigen::Vector3d p_start = episode.object_position();
   episode.squeeze_and_settle();
   ShakyPickupResult result;
   fingertips_in_contact = episode.fingertips_in_contact();
+  penetration = episode.penetration();
   squeeze_drift = (episode.object_position() - p_start).norm();
   if (episode.unstable()) {
     result.failed_phase = "unstable";
@@ -273,7 +320,8 @@ GraspSimulationResult simulate_grasp(const SimScene& scene, const SimulationStop
   GraspSimulationResult result;
   result.warnings = scene.spec().object_geometry.warnings;
   double time = 0.0;
-  result.shaky_pickup = shaky_pickup(scene, should_stop, result.fingertips_in_contact, result.squeeze_drift_m, time);
+  result.shaky_pickup = shaky_pickup(scene, should_stop, result.fingertips_in_contact, result.squeeze_drift_m,
+                                     result.penetration_m, time);
   result.simulated_time_s = time;
   if (o.run_gravity_test) {
     for (int axis = 0; axis < 3; ++axis) {

@@ -1,6 +1,9 @@
 #pragma once
-// The physics check of one grasp (method.md §9, "pick success"):
-//   shaky pickup (the paper): squeeze and settle with gravity off, then gravity on, lift, hold
+// The physics check of one grasp (method.md §9, "pick success"), with the hand held by the
+// controller SimOptions::pickup_controller selects (the paper's grasp controller by default,
+// or the servo squeeze) in both tests:
+//   shaky pickup (the paper): squeeze (servo) or force ramp (grasp controller) and settle with
+//     gravity off, then gravity on, lift, hold
 //     and shake the hand base (sinusoids along and about x, y, z); success when the object
 //     never moves relative to the palm beyond SimOptions::max_translation_m / max_rotation_rad;
 //   six-gravity test (BODex): six episodes, each squeeze and settle, then gravity along ±x, ±y,
@@ -44,6 +47,9 @@ struct GraspSimulationResult {
   int fingertips_in_contact = 0;
   /// Object translation during squeeze and settle (a grasp that pushes the object away).
   double squeeze_drift_m = 0.0;
+  /// Deepest hand–object penetration in MuJoCo after squeeze and settle (m, ≥ 0): the largest
+  /// −dist over the hand–object contacts of the shaky-pickup episode (BODex reports < 1 mm).
+  double penetration_m = 0.0;
   std::vector<std::string> warnings;  ///< e.g. from the object geometry, instabilities
   double simulated_time_s = 0.0;
   double wall_time_s = 0.0;

@@ -285,6 +285,13 @@ class MjcfBuilder {
     for (int c = 0; c < robot_.nq(); ++c) {
       if (!servo[static_cast<size_t>(c)]) continue;
       const Joint& joint = robot_.joint(robot_.coordinate_joints()[static_cast<size_t>(c)]);
+      if (o.pickup_controller == PickupController::kGraspController) {
+        // A torque motor: the grasp controller computes the torque every step.
+        xml_ << "    <motor name=\"" << kSimServoPrefix << escape(joint.name) << "\" joint=\"" << escape(joint.name)
+             << "\" gear=\"1\" ctrllimited=\"true\" ctrlrange=\""
+             << numbers({-o.joint_torque_limit, o.joint_torque_limit}) << "\"/>\n";
+        continue;
+      }
       xml_ << "    <position name=\"" << kSimServoPrefix << escape(joint.name) << "\" joint=\"" << escape(joint.name)
            << "\" kp=\"" << o.joint_stiffness << "\" ctrllimited=\"true\" ctrlrange=\""
            << numbers({joint.lower, joint.upper}) << "\" forcelimited=\"true\" forcerange=\""

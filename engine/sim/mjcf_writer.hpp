@@ -1,6 +1,7 @@
 #pragma once
 // MJCF text of a grasp scene (see sim_scene_spec.hpp for what it contains). Element names:
-// links keep their URDF names as bodies, joints their URDF names, servos "servo:<joint>",
+// links keep their URDF names as bodies, joints their URDF names, hand actuators "servo:<joint>" (position servos, or
+// torque motors under the grasp controller),
 // fingertip contact points are sites "tip:<fingertip>", the object body "frogger_object", its
 // kinematic base target "frogger_base_target", the table plane "frogger_table".
 

@@ -20,7 +20,24 @@ void require_non_negative(double value, const char* field) {
 
 }  // namespace
 
+const char* to_string(PickupController controller) {
+  switch (controller) {
+    case PickupController::kGraspController: return "grasp_controller";
+    case PickupController::kServoSqueeze: return "servo_squeeze";
+  }
+  return "unknown";
+}
+
+PickupController parse_pickup_controller(const std::string& name, const std::string& field) {
+  if (name == "grasp_controller") return PickupController::kGraspController;
+  if (name == "servo_squeeze") return PickupController::kServoSqueeze;
+  throw InputError(field + ": '" + name + "' is not a pickup controller (valid: grasp_controller, servo_squeeze)");
+}
+
 void validate_sim_options(const SimOptions& o) {
+  require(o.pickup_controller == PickupController::kGraspController ||
+              o.pickup_controller == PickupController::kServoSqueeze,
+          "SimOptions.pickup_controller: not a controller");
   require_positive(o.timestep_s, "timestep_s");
   require(o.timestep_s <= 0.01, "SimOptions.timestep_s: must be <= 0.01 s for stable contacts");
   require_positive(o.friction_coefficient, "friction_coefficient");
@@ -36,6 +53,20 @@ void validate_sim_options(const SimOptions& o) {
   require_non_negative(o.joint_armature, "joint_armature");
   require_positive(o.joint_torque_limit, "joint_torque_limit");
   require_positive(o.base_weld_time_constant_s, "base_weld_time_constant_s");
+  require(o.controller_pyramid_edges >= 3 && o.controller_pyramid_edges <= 16,
+          "SimOptions.controller_pyramid_edges: must be in [3, 16] (got " + std::to_string(o.controller_pyramid_edges) +
+              ")");
+  require_non_negative(o.controller_min_normal_force_load_factor, "controller_min_normal_force_load_factor");
+  require_non_negative(o.controller_min_normal_force_floor_n, "controller_min_normal_force_floor_n");
+  require_positive(o.controller_pose_frequency_hz, "controller_pose_frequency_hz");
+  require(o.controller_pose_frequency_hz * o.timestep_s <= 0.1,
+          "SimOptions.controller_pose_frequency_hz: must be <= 0.1 / timestep_s (ten steps per period)");
+  require_non_negative(o.controller_pose_damping_ratio, "controller_pose_damping_ratio");
+  require_non_negative(o.controller_null_stiffness, "controller_null_stiffness");
+  require_non_negative(o.controller_null_damping, "controller_null_damping");
+  require_positive(o.controller_pinv_damping_m, "controller_pinv_damping_m");
+  require_positive(o.controller_regularization, "controller_regularization");
+  require_positive(o.controller_torque_slack_penalty, "controller_torque_slack_penalty");
   require_non_negative(o.squeeze_depth_m, "squeeze_depth_m");
   require(o.squeeze_depth_m <= 0.02, "SimOptions.squeeze_depth_m: must be <= 0.02 m");
   require_positive(o.squeeze_time_s, "squeeze_time_s");

@@ -4,10 +4,27 @@
 // m, s, rad, kg, N m. validate_sim_options() is the API-boundary check.
 
 #include <cstdint>
+#include <string>
 
 namespace frogger {
 
+/// How the hand holds the object in both tests.
+enum class PickupController {
+  /// The paper's grasp controller (method.md §10, engine/sim/grasp_controller.hpp): hand joints
+  /// torque-controlled, contact forces from a QP every step, a PD on the object's pose.
+  kGraspController,
+  /// Position servos on the hand joints, targets squeezed `squeeze_depth_m` into the object.
+  kServoSqueeze,
+};
+
+/// "grasp_controller" / "servo_squeeze".
+const char* to_string(PickupController controller);
+/// The inverse of to_string; InputError naming `field` for another name.
+PickupController parse_pickup_controller(const std::string& name, const std::string& field);
+
 struct SimOptions {
+  PickupController pickup_controller = PickupController::kGraspController;
+
   // --- Scene ---------------------------------------------------------------------------------
   double timestep_s = 0.002;         ///< MuJoCo step (Euler; joint damping is implicit in it)
   double friction_coefficient = 0.7; ///< sliding μ of every geom (the refiner's default μ)
@@ -23,7 +40,9 @@ struct SimOptions {
   /// Hand links have only collision primitives, no inertials: their mass comes from the geoms
   /// at this density (a bulk of aluminium and plastic; the Allegro hand weighs about 1 kg).
   double link_density = 1000.0;
-  /// Position servos of the hand joints (Allegro-like: 0.7 N m is the URDF effort limit).
+  /// Position servos of the hand joints (servo squeeze; Allegro-like: 0.7 N m is the URDF
+  /// effort limit). joint_damping, joint_armature and joint_torque_limit hold for both
+  /// controllers (passive joint damping, rotor inertia, actuator saturation).
   double joint_stiffness = 3.0;     ///< kp (N m/rad or N/m)
   double joint_damping = 0.1;       ///< kd as joint damping (N m s/rad)
   double joint_armature = 0.001;    ///< reflected rotor inertia (kg m²)
@@ -31,11 +50,38 @@ struct SimOptions {
   /// Weld of the hand base to its kinematic (mocap) target: MuJoCo solref time constant (s).
   double base_weld_time_constant_s = 0.01;
 
+  // --- Grasp controller (pickup_controller = kGraspController; README "Physics check") ----
+  /// τ = J_cᵀ f* + N(J_c)ᵀ [K_p (q* − q) − K_d q̇] + gravity compensation on the hand joints;
+  /// f* from the contact-force QP (grasp_force_qp.hpp) with μ = friction_coefficient and
+  /// |τ| ≤ joint_torque_limit.
+  int controller_pyramid_edges = 4;  ///< ns of the QP's inner friction pyramid
+  /// Minimum normal force per fingertip: f_min = max(floor, factor · m g / (μ n_c)), i.e. each
+  /// fingertip alone carries `factor` times its share of the object's weight by friction (1.5:
+  /// the weight plus about the shake's peak acceleration with the default shake, ≈ 0.3 g).
+  double controller_min_normal_force_load_factor = 1.5;
+  double controller_min_normal_force_floor_n = 0.05;  ///< N, for very light objects
+  /// PD on the object's pose error (log map on SO(3)): a desired acceleration of a critically
+  /// damped second-order system at this natural frequency, times the object's mass / inertia.
+  double controller_pose_frequency_hz = 5.0;
+  double controller_pose_damping_ratio = 1.0;
+  /// Null-space joint PD toward q* (N m/rad, N m s/rad), projected by N(J_c).
+  double controller_null_stiffness = 3.0;
+  double controller_null_damping = 0.05;
+  /// Damping of the pseudo-inverse in N = I − J_c⁺ J_c (m): J_c⁺ = J_cᵀ (J_c J_cᵀ + λ² I)⁻¹.
+  double controller_pinv_damping_m = 1e-3;
+  double controller_regularization = 1e-6;  ///< ε of the QP (dimensionless, forces in N)
+  double controller_torque_slack_penalty = 1e4;  ///< ρ: exact penalty on torques over the limit
+  /// Gravity also acts on the hand links the fingers move (their weight, compensated by the
+  /// controller); the base and an arm are held by the kinematic base target either way.
+  bool controller_hand_gravity = true;
+
   // --- Squeeze (both tests start with it) ----------------------------------------------------
-  /// Fingertip targets pushed this far into the object along the inward contact normal,
-  /// through the hand Jacobian (damped least squares).
+  /// Servo squeeze: fingertip targets pushed this far into the object along the inward contact
+  /// normal, through the hand Jacobian (damped least squares).
   double squeeze_depth_m = 0.005;
-  double squeeze_time_s = 0.3;  ///< ramp of the joint targets q* → q_squeeze, gravity off
+  /// Servo squeeze: ramp of the joint targets q* → q_squeeze; grasp controller: ramp of the
+  /// contact forces from 0. Gravity off.
+  double squeeze_time_s = 0.3;
   double settle_time_s = 0.3;   ///< then hold, gravity still off
 
   // --- Shaky pickup (the paper) -------------------------------------------------------------

@@ -56,6 +56,7 @@ SimScene::SimScene(SimSceneSpec spec) : spec_(std::move(spec)) {
   const RobotModel& robot = *spec_.robot;
   try {
     coordinate_qpos_.assign(static_cast<size_t>(robot.nq()), -1);
+    coordinate_dof_.assign(static_cast<size_t>(robot.nq()), -1);
     coordinate_actuator_.assign(static_cast<size_t>(robot.nq()), -1);
     const std::vector<bool> servo = servo_coordinates(robot);
     for (int c = 0; c < robot.nq(); ++c) {
@@ -63,6 +64,7 @@ SimScene::SimScene(SimSceneSpec spec) : spec_(std::move(spec)) {
       const Joint& joint = robot.joint(robot.coordinate_joints()[static_cast<size_t>(c)]);
       const int j = require_id(model_, mjOBJ_JOINT, joint.name);
       coordinate_qpos_[static_cast<size_t>(c)] = model_->jnt_qposadr[j];
+      coordinate_dof_[static_cast<size_t>(c)] = model_->jnt_dofadr[j];
       coordinate_actuator_[static_cast<size_t>(c)] = require_id(model_, mjOBJ_ACTUATOR, kSimServoPrefix + joint.name);
     }
     for (const Fingertip& tip : robot.fingertips()) {
@@ -97,9 +99,10 @@ MjDataPtr SimScene::make_data() const {
   require(data != nullptr, "simulation: MuJoCo could not allocate its data");
   // qpos0 is the scene as written: robot at q*, object at X_WO, target on the base.
   set_configuration(*data, spec_.q, spec_.R_ref);
+  const bool servo = spec_.options.pickup_controller == PickupController::kServoSqueeze;
   for (int c = 0; c < spec_.robot->nq(); ++c) {
     const int a = coordinate_actuator(c);
-    if (a >= 0) data->ctrl[a] = spec_.q[c];
+    if (a >= 0) data->ctrl[a] = servo ? spec_.q[c] : 0.0;
   }
   set_pose(data->qpos + object_qpos_, data->qpos + object_qpos_ + 3, spec_.X_WO.translation(), spec_.X_WO.linear());
   mj_forward(model_, data.get());

@@ -34,8 +34,8 @@ class SimScene {
   mjModel& mutable_model() { return *model_; }
   const std::string& mjcf() const { return mjcf_; }
 
-  /// Fresh data at the grasp configuration q* (servo targets = q*, object at X_WO, base target
-  /// at the base), kinematics computed.
+  /// Fresh data at the grasp configuration q* (servo targets = q*, motor torques 0, object at
+  /// X_WO, base target at the base), kinematics computed.
   MjDataPtr make_data() const;
 
   /// Sets the servo joints and (floating base) the base from q with chart R_ref, and runs
@@ -53,7 +53,13 @@ class SimScene {
 
   /// qpos address of coordinate c, −1 for base and carrier coordinates.
   int coordinate_qpos(int c) const { return coordinate_qpos_[static_cast<size_t>(c)]; }
-  /// Actuator of coordinate c, −1 when it has none.
+  /// qvel (dof) address of coordinate c, −1 for base and carrier coordinates.
+  int coordinate_dof(int c) const { return coordinate_dof_[static_cast<size_t>(c)]; }
+  /// MuJoCo site of fingertip i's contact point.
+  int tip_site(int fingertip) const { return tip_sites_.at(static_cast<size_t>(fingertip)); }
+  int palm_body() const { return palm_body_; }
+  /// Actuator of coordinate c, −1 when it has none: a position servo (servo squeeze) or a
+  /// torque motor (grasp controller), see SimOptions::pickup_controller.
   int coordinate_actuator(int c) const { return coordinate_actuator_[static_cast<size_t>(c)]; }
   int object_body() const { return object_body_; }
   int base_body() const { return base_body_; }
@@ -67,6 +73,7 @@ class SimScene {
   std::string mjcf_;
   mjModel* model_ = nullptr;
   std::vector<int> coordinate_qpos_;
+  std::vector<int> coordinate_dof_;
   std::vector<int> coordinate_actuator_;
   std::vector<int> tip_sites_;
   std::vector<int> robot_bodies_;

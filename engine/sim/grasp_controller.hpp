@@ -1,0 +1,87 @@
+#pragma once
+// The paper's grasp controller (method.md §10, its App. B) on a SimScene whose hand joints are
+// torque motors (SimOptions::pickup_controller = kGraspController). Every control step:
+//
+//   τ = J_cᵀ f* + N(J_c)ᵀ [K_p (q* − q) − K_d q̇] + τ_g                  (hand joints only)
+//
+// - Contacts: one per fingertip, at the closest point of the object's surface (our SDF, at the
+//   object's current MuJoCo pose) to the fingertip's contact point c_i, with the SDF's inward
+//   normal there and the contact frame of the metric (contact_frame()). The controller uses
+//   the planned fingertips whether or not MuJoCo reports them touching.
+// - J_c: the stacked translational Jacobians of the fingertip contact points (MuJoCo's
+//   mj_jacSite), hand columns only; N = I − J_c⁺ J_c with a damped pseudo-inverse, applied as
+//   u − J_cᵀ (J_c J_cᵀ + λ² I)⁻¹ J_c u (symmetric, so N = Nᵀ).
+// - τ_g: quasi-static gravity compensation of the hand links the fingers move, −Σ_b J_bᵀ m_b g
+//   (mj_jacBodyCom at each link's centre of mass); zero when gravity does not act on them.
+// - f* from GraspForceQp: min ‖S(G f − w_des)‖² within the friction pyramid (μ of the scene),
+//   f_n ≥ f_min, |τ| ≤ joint_torque_limit. G maps the contact forces to the wrench on the object
+//   about its centre of mass, in the world frame.
+// - w_des (world frame, about the centre of mass) = −m g + [m (ω² e_p + 2ζω ė_p);
+//   I_W (ω² e_R + 2ζω ė_R)]: e_p the centre of mass error, e_R = log(R_des R_WOᵀ) (world
+//   rotation vector), ė from MuJoCo's velocities (mj_objectVelocity) of the object and of the
+//   palm: the desired pose moves with the palm, so the desired velocity is that of the palm's
+//   frame at the object's centre of mass.
+// All buffers are sized in the constructor; control() does not allocate (but for the QP's one
+// objective temporary inside DenseActiveSetQp).
+
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <mujoco/mujoco.h>
+
+#include "object/sdf_query.hpp"
+#include "sim/grasp_force_qp.hpp"
+#include "sim/sim_scene.hpp"
+
+namespace frogger {
+
+class GraspController {
+ public:
+  /// InputError unless the scene's options select the grasp controller.
+  explicit GraspController(const SimScene& scene);
+
+  /// The desired object pose from now on: the object's current pose relative to the palm.
+  void hold_current_pose(const mjData& data);
+
+  /// Writes the hand torques into data.ctrl for the object's gravity `g_W` (acting on its
+  /// centre of mass) and, when `hand_gravity`, on the hand links; `ramp` ∈ [0, 1] scales the
+  /// contact forces (f_min and w_des) while the grasp closes. Uses data's kinematics
+  /// (mj_forward or the last mj_step's).
+  void control(mjData& data, const Eigen::Vector3d& g_W, bool hand_gravity, double ramp);
+
+  /// Bodies the hand joints move (for the hand's gravity), and their masses.
+  const std::vector<int>& hand_bodies() const { return hand_bodies_; }
+
+  double object_mass() const { return mass_; }
+  /// f_min at ramp 1 (N).
+  double min_normal_force() const { return parameters_.min_normal_force; }
+  const GraspForceQpResult& last_qp() const { return *last_qp_; }
+
+ private:
+  const SimScene& scene_;
+  const mjModel& model_;
+  const SimOptions& options_;
+  int nc_ = 0;
+  int nj_ = 0;
+  std::vector<int> joint_qpos_, joint_dof_, joint_actuator_;
+  std::vector<int> hand_bodies_;
+  Eigen::VectorXd q_star_;
+  double mass_ = 0.0;
+  Eigen::Matrix3d I_body_ = Eigen::Matrix3d::Zero();  // about the centre of mass, in its principal frame
+  Eigen::Isometry3d X_PO_ref_ = Eigen::Isometry3d::Identity();
+  GraspForceQpParameters parameters_;
+  GraspForceQp qp_;
+  const GraspForceQpResult* last_qp_ = nullptr;
+  GraspForceQpResult no_solve_;
+  // Workspace.
+  SdfQueryOptions sdf_options_;
+  SdfResult sdf_;
+  Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> jac_;  // 3 × nv
+  Eigen::MatrixXd G_, A_, J_, M_;
+  Eigen::LDLT<Eigen::MatrixXd> M_ldlt_;
+  Eigen::VectorXd w_des_, tau0_, u_, Ju_, y_, tau_;
+};
+
+}  // namespace frogger
