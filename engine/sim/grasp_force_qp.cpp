@@ -38,6 +38,8 @@ GraspForceQp::GraspForceQp(int num_contacts, int num_joints, int pyramid_edges)
       d_(p_),
       x0_(n_),
       torque_(num_joints),
+      p_free_(num_contacts * pyramid_edges + num_contacts),
+      qp_free_(3 * num_contacts, p_free_),
       qp_(n_, p_) {
   result_.f.resize(3 * nc_);
 }
@@ -46,7 +48,7 @@ const GraspForceQpResult& GraspForceQp::solve(const Eigen::Ref<const Eigen::Matr
                                               const Eigen::Ref<const Eigen::VectorXd>& w_des,
                                               const Eigen::Ref<const Eigen::MatrixXd>& A,
                                               const Eigen::Ref<const Eigen::VectorXd>& tau0,
-                                              const GraspForceQpParameters& o) {
+                                              const GraspForceQpParameters& o, bool full_problem) {
   const int m = 3 * nc_;
   require(G.rows() == 6 && G.cols() == m && w_des.size() == 6 && A.rows() == nj_ && A.cols() == m &&
               tau0.size() == nj_,
@@ -110,12 +112,31 @@ const GraspForceQpResult& GraspForceQp::solve(const Eigen::Ref<const Eigen::Matr
   for (int j = 0; j < nj_; ++j) excess = std::max(excess, std::abs(torque_[j]) - o.torque_limit);
   x0_[m] = excess > 0.0 ? excess * (1.0 + 1e-12) + 1e-12 : 0.0;
 
+  // Pass 1: friction and normal-force rows only (the first p_free_ rows, first m columns).
+  if (!full_problem) {
+    const DenseQpResult& r = qp_free_.solve(Q_.topLeftCorner(m, m), c_.head(m), C_.topLeftCorner(p_free_, m),
+                                            d_.head(p_free_), x0_.head(m));
+    torque_.noalias() = A * r.x;
+    torque_ += tau0;
+    bool within = true;
+    for (int j = 0; j < nj_; ++j) within = within && std::abs(torque_[j]) <= o.torque_limit;
+    if (within && r.status == QpStatus::kOptimal) {
+      result_.status = r.status;
+      result_.f = r.x;
+      result_.torque_excess = 0.0;
+      result_.objective = r.objective;
+      result_.iterations = r.iterations;
+      result_.used_full_problem = false;
+      return result_;
+    }
+  }
   const DenseQpResult& r = qp_.solve(Q_, c_, C_, d_, x0_);
   result_.status = r.status;
   result_.f = r.x.head(m);
   result_.torque_excess = r.x[m];
   result_.objective = r.objective;
   result_.iterations = r.iterations;
+  result_.used_full_problem = true;
   return result_;
 }
 

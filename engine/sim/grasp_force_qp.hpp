@@ -16,8 +16,10 @@
 // residuals by a length L of the object. The scalar slack s makes the torque limits an exact
 // penalty, so the problem always has a feasible start (f_i = f_min n_i, s = the largest
 // violation): when no force meets the limits, s > 0 says by how much they are exceeded.
-// Solved by DenseActiveSetQp (engine/metrics) on a workspace sized once: no allocation per
-// solve.
+// Solved by DenseActiveSetQp (engine/metrics) on workspaces sized once, in two passes: first
+// without the torque rows and the slack (a problem a third the size); when that minimizer keeps
+// every torque within its limit it is also the full problem's (a relaxation's minimizer that is
+// feasible is optimal), else the full problem is solved.
 
 #include <Eigen/Core>
 
@@ -41,6 +43,7 @@ struct GraspForceQpResult {
   double torque_excess = 0.0; ///< s: how far the torque limits had to be exceeded (N m)
   double objective = 0.0;
   int iterations = 0;
+  bool used_full_problem = false;  ///< the torque rows were needed (or asked for)
 };
 
 class GraspForceQp {
@@ -54,11 +57,12 @@ class GraspForceQp {
 
   /// Builds and solves the QP. G: 6 × 3nc, w_des: 6, A: nj × 3nc, tau0: nj. InputError for
   /// sizes or parameters out of range (and a pyramid_edges other than the constructor's).
+  /// `full_problem` solves with the torque rows even when the relaxation would do (tests).
   const GraspForceQpResult& solve(const Eigen::Ref<const Eigen::MatrixXd>& G,
                                   const Eigen::Ref<const Eigen::VectorXd>& w_des,
                                   const Eigen::Ref<const Eigen::MatrixXd>& A,
                                   const Eigen::Ref<const Eigen::VectorXd>& tau0,
-                                  const GraspForceQpParameters& parameters);
+                                  const GraspForceQpParameters& parameters, bool full_problem = false);
 
   /// The QP's data as built by the last solve() (x = [f; s]), for tests and oracles:
   /// min 1/2 xᵀ Q x + cᵀ x s.t. C x ≤ d.
@@ -81,6 +85,8 @@ class GraspForceQp {
   Eigen::VectorXd d_;
   Eigen::VectorXd x0_;
   Eigen::VectorXd torque_;
+  int p_free_;
+  DenseActiveSetQp qp_free_;
   DenseActiveSetQp qp_;
   GraspForceQpResult result_;
 };

@@ -14,6 +14,11 @@ frogger_add_test(test_grasp_gltf_export
   LIBS frogger_sim assimp::assimp
   LABELS unit)
 
+frogger_add_test(test_grasp_force_qp
+  SOURCES test_grasp_force_qp.cpp
+  LIBS frogger_sim NLopt::nlopt
+  LABELS unit)
+
 frogger_add_test(test_grasp_simulation
   SOURCES test_grasp_simulation.cpp
   LIBS frogger_sim frogger_refine
