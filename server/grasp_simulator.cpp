@@ -56,6 +56,7 @@ SimOptions to_sim_options(const v1::SimulationOptions& o, const std::string& f) 
             f + ".contact_dimension: must be 1, 3, 4 or 6 (got " + std::to_string(d) + ")");
     s.contact_dimension = d;
   }
+  if (o.has_pickup_controller()) s.pickup_controller = parse_pickup_controller(o.pickup_controller(), f + ".pickup_controller");
   validate_sim_options(s);  // the engine's own check, should the two ever disagree
   return s;
 }
@@ -79,6 +80,7 @@ void fill_result(const GraspSimulationResult& r, ObjectCollisionKind geometry, v
   }
   out->set_fingertips_in_contact(static_cast<std::uint32_t>(std::max(0, r.fingertips_in_contact)));
   out->set_squeeze_drift(r.squeeze_drift_m);
+  out->set_penetration(r.penetration_m);
   out->set_object_geometry(to_string(geometry));
   for (const std::string& warning : r.warnings) out->add_warnings(warning);
   out->set_simulated_time(r.simulated_time_s);

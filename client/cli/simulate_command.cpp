@@ -25,6 +25,7 @@ struct SimulateCommandOptions {
   std::string json_path;
   SimOptions sim;
   bool no_gravity_test = false;
+  std::string pickup_controller = to_string(SimOptions{}.pickup_controller);
 #ifdef FROGGER_REMOTE_MODE
   RemoteConnection connection;  // --server: simulate on a frogger server (Evaluate)
 #endif
@@ -80,6 +81,7 @@ GraspSimulationResult from_proto(const v1::SimulationResult& r) {
   result.gravity_success = r.gravity_success();
   result.fingertips_in_contact = static_cast<int>(r.fingertips_in_contact());
   result.squeeze_drift_m = r.squeeze_drift();
+  result.penetration_m = r.penetration();
   result.warnings.assign(r.warnings().begin(), r.warnings().end());
   result.simulated_time_s = r.simulated_time();
   result.wall_time_s = r.wall_time();
@@ -101,6 +103,7 @@ std::vector<SimulatedGrasp> simulate_remotely(const SimulateCommandOptions& o, c
   sim->set_squeeze_depth(o.sim.squeeze_depth_m);
   sim->set_joint_stiffness(o.sim.joint_stiffness);
   sim->set_gravity_test(o.sim.run_gravity_test);
+  sim->set_pickup_controller(to_string(o.sim.pickup_controller));
   for (const SavedGrasp* grasp : grasps) {
     const std::vector<double> q = canonical_q(*saved.robot, grasp->q, grasp->R_ref);
     request.add_grasps()->mutable_q()->mutable_values()->Assign(q.begin(), q.end());
@@ -118,6 +121,7 @@ std::vector<SimulatedGrasp> simulate_remotely(const SimulateCommandOptions& o, c
 int run_simulate(SimulateCommandOptions o) {
   try {
     o.sim.run_gravity_test = !o.no_gravity_test;
+    o.sim.pickup_controller = parse_pickup_controller(o.pickup_controller, "--pickup-controller");
     validate_sim_options(o.sim);
     const SavedResults saved = load_saved_results(o.results_path, o.robot);
     const std::vector<const SavedGrasp*> grasps = selected_grasps(o, saved);
@@ -204,6 +208,9 @@ void add_simulate_command(CLI::App& app, int& exit_status) {
   command->add_option("--squeeze", o->sim.squeeze_depth_m, "Squeeze depth (m)")->capture_default_str();
   command->add_option("--kp", o->sim.joint_stiffness, "Joint servo stiffness (N m/rad)")->capture_default_str();
   command->add_flag("--no-gravity-test", o->no_gravity_test, "Skip the six-gravity test");
+  command->add_option("--pickup-controller", o->pickup_controller,
+                      "How the hand holds the object: grasp_controller (the paper's) or servo_squeeze")
+      ->capture_default_str();
 #ifdef FROGGER_REMOTE_MODE
   add_remote_options(*command, o->connection, /*server_optional=*/true);
 #endif

@@ -61,6 +61,7 @@ struct BenchOptions {
   std::string json_path;
   bool simulate = false;
   std::uint64_t sim_seed = 0;
+  std::string pickup_controller = "grasp_controller";  // SimOptions::pickup_controller
   std::string render_dir;
 };
 
@@ -167,6 +168,7 @@ int run_bench(const BenchOptions& o) {
   SimOptions sim_options;
   sim_options.seed = o.sim_seed;
   sim_options.friction_coefficient = o.friction_coefficient;
+  sim_options.pickup_controller = parse_pickup_controller(o.pickup_controller, "--pickup-controller");
 #endif
 
   std::cerr << "frogger-bench: robot " << robot->name() << ", " << objects.size() << " object(s), "
@@ -306,6 +308,9 @@ int main(int argc, char** argv) {
   app.add_flag("--simulate", options.simulate,
                "Pick success: MuJoCo shaky pickup and six-gravity test of every converged grasp");
   app.add_option("--sim-seed", options.sim_seed, "Seed of the simulated shake phases")->capture_default_str();
+  app.add_option("--pickup-controller", options.pickup_controller,
+                 "How the simulated hand holds the object: grasp_controller (the paper's) or servo_squeeze")
+      ->capture_default_str();
   app.add_option("--render", options.render_dir, "Write DIR/<object>_<method>.png of the best grasp per object");
   try {
     app.parse(argc, argv);

@@ -104,6 +104,7 @@ TEST_F(ServerSimulation, EqualsTheEngineInProcess) {
   }
   EXPECT_EQ(static_cast<int>(remote.fingertips_in_contact()), local.fingertips_in_contact);
   EXPECT_EQ(remote.squeeze_drift(), local.squeeze_drift_m);
+  EXPECT_EQ(remote.penetration(), local.penetration_m);
   EXPECT_EQ(remote.object_geometry(), "primitive");
   EXPECT_GT(remote.simulated_time(), 5.0);
   EXPECT_GT(remote.wall_time(), 0.0);

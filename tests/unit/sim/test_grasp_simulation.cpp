@@ -1,8 +1,8 @@
 // The physics check on real grasps: a grasp the refiner found on a sphere (allegro_rh, four
-// fingertips enveloping it) holds through the shaky pickup and the six-gravity test; the same
-// grasp with the hand pulled back 6 cm (fingers off the object) fails both; the outcome is
-// deterministic for a seed.
-
+// fingertips enveloping it) holds through the shaky pickup and the six-gravity test under the
+// paper's grasp controller (the default) and under the servo squeeze, with sub-millimetre
+// penetration under the controller; the same grasp with the hand pulled back 6 cm (fingers off
+// the object) fails both under either controller; the outcome is deterministic for a seed.
 #include <limits>
 #include <memory>
 
@@ -15,6 +15,8 @@
 #include "robot/builtin_robots.hpp"
 #include "robot/kinematics.hpp"
 #include "robot/kinematics_data.hpp"
+#include "common/error.hpp"
+#include "sim/grasp_controller.hpp"
 #include "sim/grasp_simulation.hpp"
 
 namespace frogger {
@@ -66,6 +68,7 @@ TEST(GraspSimulation, RefinedSphereGraspHolds) {
   const SphereGrasp& g = sphere_grasp();
   ASSERT_TRUE(g.result.feasible()) << "the refiner found no sphere grasp";
   const SimScene scene(spec_for(g, g.result.q));
+  ASSERT_EQ(scene.spec().options.pickup_controller, PickupController::kGraspController);  // the default
   const GraspSimulationResult r = simulate_grasp(scene);
   EXPECT_EQ(r.fingertips_in_contact, 4);
   EXPECT_TRUE(r.shaky_pickup.success) << "failed in " << r.shaky_pickup.failed_phase << ", moved "
@@ -75,8 +78,38 @@ TEST(GraspSimulation, RefinedSphereGraspHolds) {
   EXPECT_EQ(r.gravity_episodes.size(), 6u);
   EXPECT_TRUE(r.gravity_success) << r.gravity_successes << "/6 gravity directions held";
   EXPECT_TRUE(r.warnings.empty());
+  // Pressed at f_min, not pushed in: BODex's bar is 1 mm.
+  EXPECT_GT(r.penetration_m, 0.0);
+  EXPECT_LT(r.penetration_m, 1e-3);
   // Shaky pickup 0.3 + 0.3 + 0.2 + 1.0 + 0.5 + 2.0 s, six gravity episodes of 1.6 s.
   EXPECT_NEAR(r.simulated_time_s, 4.3 + 6 * 1.6, 0.05);
+}
+
+TEST(GraspSimulation, ServoSqueezeHoldsTheSphereGrasp) {
+  const SphereGrasp& g = sphere_grasp();
+  ASSERT_TRUE(g.result.feasible());
+  SimSceneSpec spec = spec_for(g, g.result.q);
+  spec.options.pickup_controller = PickupController::kServoSqueeze;
+  const SimScene scene(spec);
+  const GraspSimulationResult r = simulate_grasp(scene);
+  EXPECT_EQ(r.fingertips_in_contact, 4);
+  EXPECT_TRUE(r.shaky_pickup.success) << "failed in " << r.shaky_pickup.failed_phase;
+  EXPECT_TRUE(r.gravity_success) << r.gravity_successes << "/6 gravity directions held";
+  EXPECT_GT(r.penetration_m, 0.0);  // the targets sit 5 mm inside: the servos press in
+}
+
+TEST(GraspSimulation, ControllerNeedsTorqueMotors) {
+  const SphereGrasp& g = sphere_grasp();
+  ASSERT_TRUE(g.result.feasible());
+  SimSceneSpec spec = spec_for(g, g.result.q);
+  spec.options.pickup_controller = PickupController::kServoSqueeze;
+  const SimScene scene(spec);
+  EXPECT_THROW(GraspController{scene}, InputError);
+  spec.options.controller_pose_frequency_hz = 0.0;
+  EXPECT_THROW(SimScene{spec}, InputError);
+  EXPECT_THROW(parse_pickup_controller("pid", "--pickup-controller"), InputError);
+  EXPECT_EQ(parse_pickup_controller("servo_squeeze", "x"), PickupController::kServoSqueeze);
+  EXPECT_STREQ(to_string(PickupController::kGraspController), "grasp_controller");
 }
 
 TEST(GraspSimulation, FingersOffTheObjectFail) {
@@ -88,14 +121,20 @@ TEST(GraspSimulation, FingersOffTheObjectFail) {
   forward_kinematics(*g.robot, kinematics, g.result.q);
   const Eigen::Vector3d normal_W = kinematics.R_WL[static_cast<size_t>(g.robot->palm().link)] * g.robot->palm().normal_L;
   Eigen::VectorXd q = g.result.q;
-  q.head<3>() -= 0.06 * normal_W;
-  const SimScene scene(spec_for(g, q));
-  const GraspSimulationResult r = simulate_grasp(scene);
-  EXPECT_EQ(r.fingertips_in_contact, 0);
-  EXPECT_FALSE(r.shaky_pickup.success);
-  EXPECT_EQ(r.shaky_pickup.failed_phase, "gravity");  // falls as soon as gravity acts
-  EXPECT_FALSE(r.gravity_success);
-  EXPECT_LE(r.gravity_successes, 1);  // at most the direction that pushes it into the palm
+  for (int k = 0; k < 3; ++k) q[k] -= 0.06 * normal_W[k];
+  for (PickupController controller : {PickupController::kGraspController, PickupController::kServoSqueeze}) {
+    SCOPED_TRACE(to_string(controller));
+    SimSceneSpec spec = spec_for(g, q);
+    spec.options.pickup_controller = controller;
+    const SimScene scene(spec);
+    const GraspSimulationResult r = simulate_grasp(scene);
+    EXPECT_EQ(r.fingertips_in_contact, 0);
+    EXPECT_EQ(r.penetration_m, 0.0);
+    EXPECT_FALSE(r.shaky_pickup.success);
+    EXPECT_EQ(r.shaky_pickup.failed_phase, "gravity");  // falls as soon as gravity acts
+    EXPECT_FALSE(r.gravity_success);
+    EXPECT_LE(r.gravity_successes, 1);  // at most the direction that pushes it into the palm
+  }
 }
 
 TEST(GraspSimulation, SameSeedSameOutcome) {
@@ -110,6 +149,8 @@ TEST(GraspSimulation, SameSeedSameOutcome) {
   EXPECT_EQ(a.shaky_pickup.success, b.shaky_pickup.success);
   EXPECT_EQ(a.shaky_pickup.max_translation_m, b.shaky_pickup.max_translation_m);  // bitwise
   EXPECT_EQ(a.shaky_pickup.max_rotation_rad, b.shaky_pickup.max_rotation_rad);
+  EXPECT_EQ(a.penetration_m, b.penetration_m);
+  EXPECT_EQ(a.squeeze_drift_m, b.squeeze_drift_m);
   spec.options.seed = 4;  // other shake phases: another trajectory
   const GraspSimulationResult c = simulate_grasp(SimScene(spec));
   EXPECT_NE(a.shaky_pickup.max_translation_m, c.shaky_pickup.max_translation_m);
