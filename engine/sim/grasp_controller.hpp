@@ -21,8 +21,9 @@
 //   rotation vector), ė from MuJoCo's velocities (mj_objectVelocity) of the object and of the
 //   palm: the desired pose moves with the palm, so the desired velocity is that of the palm's
 //   frame at the object's centre of mass.
-// All buffers are sized in the constructor; control() does not allocate (but for the QP's one
-// objective temporary inside DenseActiveSetQp).
+// All buffers are sized in the constructor; control() allocates nothing of its own, only
+// DenseActiveSetQp's objective temporary, once per QP solve
+// (tests/unit/sim/test_grasp_controller_allocation.cpp counts).
 
 #include <vector>
 

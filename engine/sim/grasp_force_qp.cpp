@@ -18,8 +18,9 @@ int checked_constraints(int nc, int nj, int ns) {
   return nc * ns + nc + 2 * nj + 1;
 }
 
+// The messages are built only on failure: solve() runs every control step and must not allocate.
 void require_parameter(bool ok, const char* field, double value) {
-  require(ok, std::string("GraspForceQpParameters.") + field + ": out of range (got " + std::to_string(value) + ")");
+  if (!ok) throw InputError(std::string("GraspForceQpParameters.") + field + ": out of range (got " + std::to_string(value) + ")");
 }
 
 }  // namespace
@@ -39,6 +40,8 @@ GraspForceQp::GraspForceQp(int num_contacts, int num_joints, int pyramid_edges)
       x0_(n_),
       torque_(num_joints),
       p_free_(num_contacts * pyramid_edges + num_contacts),
+      Q_free_(3 * num_contacts, 3 * num_contacts),
+      C_free_(p_free_, 3 * num_contacts),
       qp_free_(3 * num_contacts, p_free_),
       qp_(n_, p_) {
   result_.f.resize(3 * nc_);
@@ -50,10 +53,10 @@ const GraspForceQpResult& GraspForceQp::solve(const Eigen::Ref<const Eigen::Matr
                                               const Eigen::Ref<const Eigen::VectorXd>& tau0,
                                               const GraspForceQpParameters& o, bool full_problem) {
   const int m = 3 * nc_;
-  require(G.rows() == 6 && G.cols() == m && w_des.size() == 6 && A.rows() == nj_ && A.cols() == m &&
-              tau0.size() == nj_,
-          "GraspForceQp::solve: 'G', 'w_des', 'A', 'tau0' must be 6x" + std::to_string(m) + ", 6, " +
-              std::to_string(nj_) + "x" + std::to_string(m) + ", " + std::to_string(nj_));
+  if (G.rows() != 6 || G.cols() != m || w_des.size() != 6 || A.rows() != nj_ || A.cols() != m || tau0.size() != nj_) {
+    throw InputError("GraspForceQp::solve: 'G', 'w_des', 'A', 'tau0' must be 6x" + std::to_string(m) + ", 6, " +
+                     std::to_string(nj_) + "x" + std::to_string(m) + ", " + std::to_string(nj_));
+  }
   require_parameter(std::isfinite(o.friction_coefficient) && o.friction_coefficient > 0.0, "friction_coefficient",
                     o.friction_coefficient);
   require_parameter(o.pyramid_edges == ns_, "pyramid_edges", o.pyramid_edges);
@@ -114,8 +117,10 @@ const GraspForceQpResult& GraspForceQp::solve(const Eigen::Ref<const Eigen::Matr
 
   // Pass 1: friction and normal-force rows only (the first p_free_ rows, first m columns).
   if (!full_problem) {
-    const DenseQpResult& r = qp_free_.solve(Q_.topLeftCorner(m, m), c_.head(m), C_.topLeftCorner(p_free_, m),
-                                            d_.head(p_free_), x0_.head(m));
+    // Copies into workspaces of their own (a block would make Eigen's Ref copy it on the heap).
+    Q_free_ = Q_.topLeftCorner(m, m);
+    C_free_ = C_.topLeftCorner(p_free_, m);
+    const DenseQpResult& r = qp_free_.solve(Q_free_, c_.head(m), C_free_, d_.head(p_free_), x0_.head(m));
     torque_.noalias() = A * r.x;
     torque_ += tau0;
     bool within = true;

@@ -86,6 +86,7 @@ class GraspForceQp {
   Eigen::VectorXd x0_;
   Eigen::VectorXd torque_;
   int p_free_;
+  Eigen::MatrixXd Q_free_, C_free_;
   DenseActiveSetQp qp_free_;
   DenseActiveSetQp qp_;
   GraspForceQpResult result_;

@@ -19,6 +19,11 @@ frogger_add_test(test_grasp_force_qp
   LIBS frogger_sim NLopt::nlopt
   LABELS unit)
 
+frogger_add_test(test_grasp_controller_allocation
+  SOURCES test_grasp_controller_allocation.cpp
+  LIBS frogger_sim
+  LABELS unit)
+
 frogger_add_test(test_grasp_simulation
   SOURCES test_grasp_simulation.cpp
   LIBS frogger_sim frogger_refine

@@ -1,0 +1,73 @@
+// The grasp controller's control step allocates nothing of its own: every buffer of the
+// controller and of GraspForceQp is sized once (and error messages are built only on failure).
+// The one allocation left is DenseActiveSetQp's (engine/metrics): its objective value
+// `x.dot(Q * x)` evaluates Q x into a temporary, once per solve, and the two-pass QP solves at
+// most twice. Counted with replaced malloc/calloc/realloc (this test binary only).
+
+#include <atomic>
+#include <cstddef>
+
+#include <gtest/gtest.h>
+
+#include "object/object_model.hpp"
+#include "robot/builtin_robots.hpp"
+#include "sim/grasp_controller.hpp"
+#include "sim/object_collision.hpp"
+#include "sim/sim_scene.hpp"
+
+// Every heap allocation of the process goes through malloc, calloc or realloc (operator new,
+// Eigen and MuJoCo included): these replace glibc's for this test binary and count.
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* p, std::size_t size);
+}
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+extern "C" void* malloc(std::size_t size) {
+  ++g_allocations;
+  return __libc_malloc(size);
+}
+extern "C" void* calloc(std::size_t count, std::size_t size) {
+  ++g_allocations;
+  return __libc_calloc(count, size);
+}
+extern "C" void* realloc(void* p, std::size_t size) {
+  ++g_allocations;
+  return __libc_realloc(p, size);
+}
+
+namespace frogger {
+namespace {
+
+TEST(GraspControllerAllocation, ControlStepAllocatesOnlyTheQpObjectiveTemporary) {
+  SimSceneSpec spec;
+  spec.robot = load_builtin_robot("allegro_rh");
+  spec.object = ObjectModel::from_primitive(Primitive::sphere(0.04));
+  spec.object_geometry = object_collision_geometry(*spec.object);
+  spec.q = 0.5 * (spec.robot->q_lower() + spec.robot->q_upper());
+  spec.q.head<3>().setZero();
+  spec.X_WO.translation() = Eigen::Vector3d(0.0, 0.0, 0.3);  // off the hand: the step runs all the same
+  const SimScene scene(spec);
+  MjDataPtr data = scene.make_data();
+  GraspController controller(scene);
+  const Eigen::Vector3d g(0.0, 0.0, -9.81);
+  for (int k = 0; k < 3; ++k) {  // warm up (MuJoCo's and Eigen's first-use work)
+    mj_step1(&scene.model(), data.get());
+    controller.control(*data, g, true, 1.0);
+    mj_step2(&scene.model(), data.get());
+  }
+  mj_step1(&scene.model(), data.get());
+  const long before = g_allocations.load();
+  controller.control(*data, g, true, 1.0);
+  const long allocations = g_allocations.load() - before;
+  EXPECT_LE(allocations, 2);
+  EXPECT_EQ(controller.last_qp().status, QpStatus::kOptimal);
+  EXPECT_GE(controller.last_qp().f[2], controller.min_normal_force() - 1e-9);  // f_n ≥ f_min
+}
+
+}  // namespace
+}  // namespace frogger
