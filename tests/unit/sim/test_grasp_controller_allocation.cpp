@@ -15,6 +15,21 @@
 #include "sim/object_collision.hpp"
 #include "sim/sim_scene.hpp"
 
+#include "documented_skip.hpp"
+
+// AddressSanitizer owns malloc: a replacement that forwards to glibc would hand ASan memory it
+// did not allocate. Counting is off there and the test skips with the documented marker.
+#if defined(__SANITIZE_ADDRESS__)
+#define FROGGER_COUNTING_MALLOC 0
+#else
+#define FROGGER_COUNTING_MALLOC 1
+#endif
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+#if FROGGER_COUNTING_MALLOC
 // Every heap allocation of the process goes through malloc, calloc or realloc (operator new,
 // Eigen and MuJoCo included): these replace glibc's for this test binary and count.
 extern "C" {
@@ -22,10 +37,6 @@ void* __libc_malloc(std::size_t size);
 void* __libc_calloc(std::size_t count, std::size_t size);
 void* __libc_realloc(void* p, std::size_t size);
 }
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
 
 extern "C" void* malloc(std::size_t size) {
   ++g_allocations;
@@ -39,11 +50,13 @@ extern "C" void* realloc(void* p, std::size_t size) {
   ++g_allocations;
   return __libc_realloc(p, size);
 }
+#endif
 
 namespace frogger {
 namespace {
 
 TEST(GraspControllerAllocation, ControlStepAllocatesOnlyTheQpObjectiveTemporary) {
+  if (!FROGGER_COUNTING_MALLOC) GTEST_SKIP() << FROGGER_SKIP_SANITIZER << " allocation counting is off under AddressSanitizer";
   SimSceneSpec spec;
   spec.robot = load_builtin_robot("allegro_rh");
   spec.object = ObjectModel::from_primitive(Primitive::sphere(0.04));
