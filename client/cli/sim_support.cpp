@@ -8,6 +8,7 @@
 
 #include "common/error.hpp"
 #include "object/builtin_objects.hpp"
+#include "object/convex_piece_files.hpp"
 #include "robot/base_pose.hpp"
 #include "object_spec.hpp"
 #include "robot_spec.hpp"
@@ -53,7 +54,11 @@ ObjectCollisionGeometry sim_object_geometry(const std::string& spec, const Objec
     }
   } else if (object.primitive() == nullptr && std::filesystem::is_regular_file(spec, error)) {
     const std::filesystem::path directory = find_convex_pieces_directory(spec);
-    if (!directory.empty()) pieces = load_convex_pieces(directory, scale);
+    if (!directory.empty()) {
+      pieces = load_convex_pieces(directory, scale);
+      // Same files, same (sorted) order as load_convex_pieces read them.
+      check_convex_pieces_fit_mesh(object.bounding_box(), pieces, convex_piece_files(directory), directory);
+    }
   }
   return object_collision_geometry(object, std::move(pieces));
 }

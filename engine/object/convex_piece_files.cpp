@@ -2,12 +2,33 @@
 
 #include <algorithm>
 #include <cctype>
+#include <sstream>
 #include <string>
+
+#include <limits>
 
 #include "common/error.hpp"
 
 namespace frogger {
 namespace {
+
+std::string box_text(const AxisAlignedBox& box) {
+  std::ostringstream out;
+  out.precision(4);
+  out << "[" << box.lower.x() << ", " << box.upper.x() << "] x [" << box.lower.y() << ", " << box.upper.y()
+      << "] x [" << box.lower.z() << ", " << box.upper.z() << "] m";
+  return out.str();
+}
+
+AxisAlignedBox box_of(const std::vector<Eigen::Vector3d>& points) {
+  AxisAlignedBox box{Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()),
+                     Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity())};
+  for (const Eigen::Vector3d& p : points) {
+    box.lower = box.lower.cwiseMin(p);
+    box.upper = box.upper.cwiseMax(p);
+  }
+  return box;
+}
 
 bool is_piece_file(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
@@ -38,6 +59,42 @@ std::vector<std::filesystem::path> convex_piece_files(const std::filesystem::pat
   require(!files.empty(), "convex pieces: no mesh file in '" + directory.string() + "'");
   std::sort(files.begin(), files.end());
   return files;
+}
+
+
+double convex_pieces_box_slack(const AxisAlignedBox& mesh_box) {
+  return std::max(2e-3, 0.1 * (mesh_box.upper - mesh_box.lower).maxCoeff());
+}
+
+void check_convex_pieces_fit_mesh(const AxisAlignedBox& mesh_box,
+                                  const std::vector<std::vector<Eigen::Vector3d>>& pieces,
+                                  const std::vector<std::filesystem::path>& files,
+                                  const std::filesystem::path& directory) {
+  require(pieces.size() == files.size(), "convex pieces: " + std::to_string(pieces.size()) + " pieces but " +
+                                             std::to_string(files.size()) + " files in '" + directory.string() + "'");
+  const double slack = convex_pieces_box_slack(mesh_box);
+  std::ostringstream slack_text;
+  slack_text.precision(3);
+  slack_text << slack * 1e3;
+  const std::string hint = " (mesh bounding box " + box_text(mesh_box) + ", allowed slack " + slack_text.str() +
+                           " mm): wrong units or an offset?";
+  AxisAlignedBox all{Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()),
+                     Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity())};
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    require(!pieces[k].empty(), "convex pieces: '" + files[k].string() + "' has no vertices");
+    const AxisAlignedBox box = box_of(pieces[k]);
+    const bool inside = (box.lower.array() >= mesh_box.lower.array() - slack).all() &&
+                        (box.upper.array() <= mesh_box.upper.array() + slack).all();
+    require(inside, "convex pieces: '" + files[k].string() + "' spans " + box_text(box) +
+                        ", outside the mesh's bounding box" + hint);
+    all.lower = all.lower.cwiseMin(box.lower);
+    all.upper = all.upper.cwiseMax(box.upper);
+  }
+  require(!pieces.empty(), "convex pieces: no piece in '" + directory.string() + "'");
+  const bool covers = (all.lower.array() <= mesh_box.lower.array() + slack).all() &&
+                      (all.upper.array() >= mesh_box.upper.array() - slack).all();
+  require(covers, "convex pieces: the pieces in '" + directory.string() + "' span only " + box_text(all) +
+                      ", short of the mesh's bounding box" + hint);
 }
 
 }  // namespace frogger

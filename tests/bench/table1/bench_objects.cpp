@@ -15,7 +15,16 @@ namespace {
 namespace fs = std::filesystem;
 
 BenchObject load_one(const std::string& name, const std::string& source, double scale) {
-  return {name, source, cli::load_object_spec(source, scale, "--objects")};
+  return {name, source, cli::load_object_spec(source, scale, "--objects"), {}};
+}
+
+// A directory entry: a mesh that does not load is recorded with its reason.
+BenchObject load_entry(const std::string& name, const std::string& source, double scale) {
+  try {
+    return load_one(name, source, scale);
+  } catch (const std::exception& e) {
+    return {name, source, nullptr, e.what()};
+  }
 }
 
 // <dir>/<name>/<name>_clean.obj, else <dir>/<name>/<name>.obj; empty when neither exists.
@@ -40,7 +49,7 @@ std::vector<BenchObject> load_directory(const fs::path& directory, double scale)
   for (const fs::path& entry : entries) {
     if (!fs::is_directory(entry, error)) continue;
     const fs::path file = object_file_in(entry);
-    if (!file.empty()) objects.push_back(load_one(entry.filename().string(), file.string(), scale));
+    if (!file.empty()) objects.push_back(load_entry(entry.filename().string(), file.string(), scale));
   }
   if (!objects.empty()) return objects;
 
@@ -48,7 +57,7 @@ std::vector<BenchObject> load_directory(const fs::path& directory, double scale)
   for (const fs::path& entry : entries) {
     if (!fs::is_regular_file(entry, error)) continue;
     if (!is_mesh_format_supported(normalize_format_hint(entry.extension().string()))) continue;
-    objects.push_back(load_one(entry.stem().string(), entry.string(), scale));
+    objects.push_back(load_entry(entry.stem().string(), entry.string(), scale));
   }
   require(!objects.empty(), "--objects: directory '" + directory.string() +
                                 "' holds neither <name>/<name>[_clean].obj subdirectories nor mesh files");

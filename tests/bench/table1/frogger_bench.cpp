@@ -10,18 +10,31 @@
 // converged trial's grasp); --render DIR writes DIR/<object>_<method>.png of the grasp with
 // the highest m·l* per object and method. Both need a build with MuJoCo.
 //
-// Exit status 0 when it ran, 2 for bad input.
+// One object's or one trial's failure does not end the run: a mesh in the --objects directory
+// that does not load, a scene that cannot be built, a trial whose refinement throws, a grasp
+// whose simulation scene MuJoCo rejects — each is recorded with its stage and reason (stderr,
+// the "failures" of the JSON report, a line of the JSON-lines stream) and the run goes on. No
+// exception leaves a worker thread. Results are streamed as they come to --jsonl (default:
+// the --json path with an "l" appended): one line per trial ({"type": "trial", ...}, the same
+// record as in the report's "trials"), one per failure ({"type": "failure", ...}), and the
+// summary last ({"type": "summary", ...}), each flushed.
+//
+// Exit status 0 when it ran (even with recorded failures), 2 for bad input.
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <exception>
 #include <filesystem>
-#include <atomic>
+#include <fstream>
+#include <functional>
+#include <iostream>
 #include <memory>
 #include <mutex>
-#include <thread>
-#include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -55,55 +68,197 @@ struct BenchOptions {
   int max_solves = 0;
   int threads = 1;
   double friction_coefficient = RefineOptions{}.friction_coefficient;
+  double min_normalized_min_weight = RefineOptions{}.min_normalized_min_weight;  // l̄
   double scale = 1.0;
   std::string hessian = "smooth";
   double edge_margin = 0.0;  // RefineOptions::edge_margin (m), 0: off
   std::string json_path;
+  std::string jsonl_path;
   bool simulate = false;
   std::uint64_t sim_seed = 0;
   std::string render_dir;
 };
 
+// The reason of the exception in flight (inside a catch block).
+std::string current_exception_reason() {
+  try {
+    throw;
+  } catch (const std::exception& e) {
+    return e.what();
+  } catch (...) {
+    return "unknown exception";
+  }
+}
+
+// A failure recorded by the run: where (object, method, trial when known), at which stage
+// ("load", "collision_geometry", "scene", "refine", "simulate", "render") and why.
+nlohmann::json failure_json(const std::string& object, const std::string& method, std::optional<std::size_t> trial,
+                            const std::string& stage, const std::string& reason) {
+  nlohmann::json json = {{"object", object}, {"stage", stage}, {"reason", reason}};
+  if (!method.empty()) json["method"] = method;
+  if (trial) json["trial"] = *trial;
+  return json;
+}
+
+// The JSON-lines stream (optional) and the failures of the run; safe to use from every thread.
+class ResultLog {
+ public:
+  explicit ResultLog(const std::string& path) {
+    if (path.empty()) return;
+    stream_.open(path, std::ios::out | std::ios::trunc);
+    require(stream_.good(), "--jsonl: cannot open '" + path + "' for writing");
+  }
+
+  void trial(nlohmann::json record) {
+    record["type"] = "trial";
+    write(record);
+  }
+
+  void failure(nlohmann::json failure) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    std::cerr << "  FAILED " << failure["object"].get<std::string>();
+    if (failure.contains("method")) std::cerr << " / " << failure["method"].get<std::string>();
+    if (failure.contains("trial")) std::cerr << " trial " << failure["trial"].get<std::size_t>();
+    std::cerr << " (" << failure["stage"].get<std::string>() << "): " << failure["reason"].get<std::string>()
+              << "\n";
+    failures_.push_back(failure);
+    failure["type"] = "failure";
+    write_locked(failure);
+  }
+
+  void summary(nlohmann::json summary) {
+    summary["type"] = "summary";
+    write(summary);
+  }
+
+  const nlohmann::json& failures() const { return failures_; }
+
+ private:
+  void write(const nlohmann::json& line) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    write_locked(line);
+  }
+  void write_locked(const nlohmann::json& line) {
+    if (!stream_.is_open()) return;
+    stream_ << line.dump() << '\n';
+    stream_.flush();
+  }
+
+  std::mutex mutex_;
+  std::ofstream stream_;
+  nlohmann::json failures_ = nlohmann::json::array();
+};
+
+// One trial of one method on one object, as the bench reports it.
+struct BenchTrial {
+  TrialResult trial;
+  std::string error;  // the refinement threw: why
+  bench::PickOutcome pick;
+  nlohmann::json simulation;  // null unless simulated
+};
+
+// What the physics check needs of an object (FROGGER_WITH_SIM builds only).
+struct SimulationContext {
+  RobotModelPtr robot;
+  const bench::BenchObject* object = nullptr;
 #ifdef FROGGER_WITH_SIM
-// The physics check of every converged trial, on the bench's threads. MuJoCo's XML compiler
-// is not documented as thread-safe: scenes are compiled one at a time, then simulated in
-// parallel (each on its own model and data).
-std::vector<nlohmann::json> simulate_trials(const RobotModelPtr& robot, const bench::BenchObject& object,
-                                            const ObjectCollisionGeometry& geometry, const Eigen::Isometry3d& X_WO,
-                                            const std::vector<TrialResult>& trials, const SimOptions& options,
-                                            int num_threads, std::vector<bench::PickOutcome>& outcomes) {
-  std::vector<nlohmann::json> results(trials.size());
-  outcomes.assign(trials.size(), {});
+  const ObjectCollisionGeometry* geometry = nullptr;
+  const SimOptions* options = nullptr;
+#endif
+};
+
+#ifdef FROGGER_WITH_SIM
+// The physics check of one converged trial's grasp. MuJoCo's XML compiler is not documented as
+// thread-safe: scenes are compiled one at a time (compile_mutex), then simulated in parallel
+// (each on its own model and data).
+void simulate_trial(const SimulationContext& context, const Eigen::Isometry3d& X_WO, std::mutex& compile_mutex,
+                    BenchTrial& out) {
+  std::unique_ptr<SimScene> scene;
+  {
+    const std::lock_guard<std::mutex> lock(compile_mutex);
+    scene = std::make_unique<SimScene>(cli::grasp_scene_spec(context.robot, context.object->model, *context.geometry,
+                                                             X_WO, out.trial.result.q, out.trial.result.R_ref,
+                                                             *context.options));
+  }
+  const GraspSimulationResult r = simulate_grasp(*scene);
+  out.pick = {true, true, r.shaky_pickup.success, r.gravity_success, {}};
+  out.simulation = cli::simulation_json(r);
+}
+#endif
+
+// Trials 0..n−1 of one (object, method) on `num_threads` threads, each with its own
+// workspaces: trial i is run_trial(candidate_seed(seed, i)), as generate_trials() does, so
+// results do not depend on the thread count. Each trial is refined, then (with a simulation
+// context) simulated when it converged, then handed to `done` — from the worker thread, in
+// completion order. Every exception is caught and recorded on its trial: none leaves a thread.
+std::vector<BenchTrial> run_trials(const RefineScenePtr& scene, const HeuristicSampler& sampler, int num_trials,
+                                   int num_threads, const SimulationContext* simulation,
+                                   const std::function<void(std::size_t, const BenchTrial&)>& done) {
+  std::vector<BenchTrial> results(static_cast<std::size_t>(num_trials));
+  std::atomic<int> next{0};
   std::mutex compile_mutex;
-  std::atomic<size_t> next{0};
-  const auto worker = [&] {
-    for (size_t i = next++; i < trials.size(); i = next++) {
-      if (!trials[i].feasible) continue;
-      std::unique_ptr<SimScene> scene;
-      {
-        const std::lock_guard<std::mutex> lock(compile_mutex);
-        scene = std::make_unique<SimScene>(cli::grasp_scene_spec(robot, object.model, geometry, X_WO, trials[i].result.q,
-                                                                 trials[i].result.R_ref, options));
+  const auto worker = [&]() noexcept {
+    std::optional<RefineWorkspace> workspace;
+    std::optional<SamplerWorkspace> sampler_workspace;
+    std::string setup_error;
+    try {
+      workspace.emplace(scene);
+      sampler_workspace.emplace(scene->robot());
+    } catch (...) {
+      setup_error = "workspace: " + current_exception_reason();
+    }
+    for (int i = next++; i < num_trials; i = next++) {
+      BenchTrial& out = results[static_cast<std::size_t>(i)];
+      try {
+        if (!setup_error.empty()) throw std::runtime_error(setup_error);
+        out.trial = run_trial(*workspace, sampler, *sampler_workspace,
+                              candidate_seed(scene->options().seed, static_cast<std::uint64_t>(i)));
+      } catch (...) {
+        out.error = current_exception_reason();
+        out.trial.feasible = false;
       }
-      const GraspSimulationResult r = simulate_grasp(*scene);
-      outcomes[i] = {true, r.shaky_pickup.success, r.gravity_success};
-      results[i] = cli::simulation_json(r);
+#ifdef FROGGER_WITH_SIM
+      if (simulation != nullptr && out.error.empty() && out.trial.feasible) {
+        try {
+          simulate_trial(*simulation, scene->X_WO(), compile_mutex, out);
+        } catch (...) {
+          out.pick = {};
+          out.pick.requested = true;
+          out.pick.error = current_exception_reason();
+          out.simulation = nullptr;
+        }
+      }
+#else
+      (void)simulation;
+      (void)compile_mutex;
+#endif
+      try {
+        done(static_cast<std::size_t>(i), out);
+      } catch (...) {
+        std::cerr << "frogger-bench: cannot report trial " << i << ": " << current_exception_reason() << "\n";
+      }
     }
   };
+  const int thread_count = std::max(1, std::min(num_threads, num_trials));
   std::vector<std::thread> threads;
-  for (int t = 1; t < num_threads; ++t) threads.emplace_back(worker);
+  try {
+    for (int t = 1; t < thread_count; ++t) threads.emplace_back(worker);
+  } catch (const std::system_error& e) {  // fewer threads than asked: the others still finish the work
+    std::cerr << "frogger-bench: started " << threads.size() + 1 << " of " << thread_count << " threads: " << e.what()
+              << "\n";
+  }
   worker();
   for (std::thread& thread : threads) thread.join();
   return results;
 }
-#endif
 
 #ifdef FROGGER_WITH_RENDER
 void render_best(const RobotModelPtr& robot, const bench::BenchObject& object, const ObjectCollisionGeometry& geometry,
-                 const Eigen::Isometry3d& X_WO, const std::vector<TrialResult>& trials, const std::string& method,
+                 const Eigen::Isometry3d& X_WO, const std::vector<BenchTrial>& trials, const std::string& method,
                  const std::string& directory) {
   const TrialResult* best = nullptr;
-  for (const TrialResult& trial : trials) {
+  for (const BenchTrial& bench_trial : trials) {
+    const TrialResult& trial = bench_trial.trial;
     if (!trial.feasible) continue;
     if (best == nullptr ||
         trial.result.evaluation.normalized_min_weight > best->result.evaluation.normalized_min_weight) {
@@ -168,100 +323,170 @@ int run_bench(const BenchOptions& o) {
   sim_options.seed = o.sim_seed;
   sim_options.friction_coefficient = o.friction_coefficient;
 #endif
+  RefineOptions base_options;
+  base_options.friction_coefficient = o.friction_coefficient;
+  base_options.min_normalized_min_weight = o.min_normalized_min_weight;
+  base_options.hessian_method = hessian;
+  base_options.trial_time_limit_s = o.time_limit_s;
+  base_options.max_solves_per_trial = o.max_solves;
+  base_options.edge_margin = o.edge_margin;
+  // The same seed for every (object, method): both methods start from the same guesses.
+  base_options.seed = o.seed;
+  validate_refine_options(base_options);  // bad values are bad input (exit 2), not per-object failures
+  const std::string jsonl_path = !o.jsonl_path.empty() ? o.jsonl_path : (o.json_path.empty() ? "" : o.json_path + "l");
+  ResultLog log(jsonl_path);
 
   std::cerr << "frogger-bench: robot " << robot->name() << ", " << objects.size() << " object(s), "
-            << o.trials << " trial(s) each, methods " << o.methods << ", seed " << o.seed << ", time limit "
+            << o.trials << " trial(s) each, methods " << o.methods << ", seed " << o.seed << ", mu "
+            << o.friction_coefficient << ", l_bar " << o.min_normalized_min_weight << ", time limit "
             << o.time_limit_s << " s, edge margin " << o.edge_margin << " m, " << o.threads << " thread(s)\n";
+  if (!jsonl_path.empty()) std::cerr << "frogger-bench: streaming results to " << jsonl_path << "\n";
   std::vector<bench::BenchRecord> records;
   std::vector<std::string> object_names;
-  nlohmann::json trial_records = nlohmann::json::array();
+  std::vector<std::string> object_sources;
+  std::vector<nlohmann::json> trial_records;
   const auto start = std::chrono::steady_clock::now();
   for (const bench::BenchObject& object : objects) {
+    if (!object.model) {
+      log.failure(failure_json(object.name, "", std::nullopt, "load", object.load_error));
+      continue;
+    }
     object_names.push_back(object.name);
+    object_sources.push_back(object.source);
 #ifdef FROGGER_WITH_SIM
     const bool need_geometry = o.simulate || !o.render_dir.empty();
-    const ObjectCollisionGeometry geometry =
-        need_geometry ? cli::sim_object_geometry(object.source, *object.model, o.scale) : ObjectCollisionGeometry{};
+    std::optional<ObjectCollisionGeometry> geometry;
     if (need_geometry) {
-      for (const std::string& warning : geometry.warnings) std::cerr << "  " << object.name << ": " << warning << "\n";
+      try {
+        geometry = cli::sim_object_geometry(object.source, *object.model, o.scale);
+        for (const std::string& warning : geometry->warnings) std::cerr << "  " << object.name << ": " << warning << "\n";
+      } catch (...) {
+        // Refinement still runs; its converged grasps are recorded as simulation errors.
+        log.failure(failure_json(object.name, "", std::nullopt, "collision_geometry", current_exception_reason()));
+      }
     }
 #endif
     for (const std::string& method : methods) {
-      RefineOptions options;
+      RefineOptions options = base_options;
       options.method = parse_method(method);
-      options.friction_coefficient = o.friction_coefficient;
-      options.hessian_method = hessian;
-      options.trial_time_limit_s = o.time_limit_s;
-      options.max_solves_per_trial = o.max_solves;
-      options.edge_margin = o.edge_margin;
-      // The same seed for every (object, method): both methods start from the same guesses.
-      options.seed = o.seed;
-      const cli::GraspSetting setting = cli::make_grasp_setting(robot, object.model, options);
-      const std::vector<TrialResult> trials = generate_trials(setting.scene, *setting.sampler, o.trials, o.threads);
-      std::vector<bench::PickOutcome> picks(trials.size());
-      std::vector<nlohmann::json> simulations(trials.size());
-#ifdef FROGGER_WITH_SIM
-      if (o.simulate) {
-        simulations = simulate_trials(robot, object, geometry, setting.scene->X_WO(), trials, sim_options, o.threads, picks);
+      std::optional<cli::GraspSetting> setting;
+      try {
+        setting = cli::make_grasp_setting(robot, object.model, options);
+      } catch (...) {
+        log.failure(failure_json(object.name, method, std::nullopt, "scene", current_exception_reason()));
+        continue;
       }
+      std::optional<SimulationContext> simulation;
+#ifdef FROGGER_WITH_SIM
+      std::string geometry_error;
+      if (o.simulate && geometry) simulation = SimulationContext{robot, &object, &*geometry, &sim_options};
+      if (o.simulate && !geometry) geometry_error = "no collision geometry for the simulation (see its failure)";
 #endif
-#ifdef FROGGER_WITH_RENDER
-      if (!o.render_dir.empty()) render_best(robot, object, geometry, setting.scene->X_WO(), trials, method, o.render_dir);
-#endif
-      int converged = 0, shaky = 0, gravity = 0;
-      for (std::size_t i = 0; i < trials.size(); ++i) {
-        converged += trials[i].feasible ? 1 : 0;
-        shaky += picks[i].shaky_pickup ? 1 : 0;
-        gravity += picks[i].gravity ? 1 : 0;
-        nlohmann::json record = cli::trial_json(*robot, trials[i]);
+      const auto record_of = [&](std::size_t i, const BenchTrial& t) {
+        nlohmann::json record = cli::trial_json(*robot, t.trial);
         record["object"] = object.name;
         record["method"] = method;
         record["trial"] = i;
-        record["converged"] = trials[i].feasible;
-        if (picks[i].simulated) record["simulation"] = std::move(simulations[i]);
-        trial_records.push_back(std::move(record));
-        records.push_back({object.name, method, trials[i], picks[i]});
+        record["converged"] = t.trial.feasible;
+        if (!t.error.empty()) record["error"] = t.error;
+        if (!t.simulation.is_null()) record["simulation"] = t.simulation;
+        if (!t.pick.error.empty()) record["simulation_error"] = t.pick.error;
+        return record;
+      };
+      std::vector<BenchTrial> trials =
+          run_trials(setting->scene, *setting->sampler, o.trials, o.threads, simulation ? &*simulation : nullptr,
+                     [&](std::size_t i, const BenchTrial& t) {
+                       if (!t.error.empty()) log.failure(failure_json(object.name, method, i, "refine", t.error));
+                       if (!t.pick.error.empty()) {
+                         log.failure(failure_json(object.name, method, i, "simulate", t.pick.error));
+                       }
+                       log.trial(record_of(i, t));
+                     });
+#ifdef FROGGER_WITH_SIM
+      if (!geometry_error.empty()) {
+        for (BenchTrial& t : trials) {
+          if (t.trial.feasible && t.error.empty()) t.pick.error = geometry_error;
+        }
+      }
+#endif
+#ifdef FROGGER_WITH_RENDER
+      if (!o.render_dir.empty() && geometry) {
+        try {
+          render_best(robot, object, *geometry, setting->scene->X_WO(), trials, method, o.render_dir);
+        } catch (...) {
+          log.failure(failure_json(object.name, method, std::nullopt, "render", current_exception_reason()));
+        }
+      }
+#endif
+      int converged = 0, shaky = 0, gravity = 0, errors = 0;
+      for (std::size_t i = 0; i < trials.size(); ++i) {
+        BenchTrial& t = trials[i];
+        t.pick.requested = o.simulate;
+        converged += t.trial.feasible ? 1 : 0;
+        shaky += t.pick.shaky_pickup ? 1 : 0;
+        gravity += t.pick.gravity ? 1 : 0;
+        errors += (t.error.empty() ? 0 : 1) + (t.pick.error.empty() ? 0 : 1);
+        trial_records.push_back(record_of(i, t));
+        records.push_back({object.name, method, std::move(t.trial), std::move(t.pick), std::move(t.error)});
       }
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       std::cerr << "  " << object.name << " / " << method << ": " << converged << "/" << trials.size() << " converged";
       if (o.simulate) std::cerr << ", pick shaky " << shaky << ", 6-gravity " << gravity;
+      if (errors > 0) std::cerr << ", " << errors << " error(s)";
       std::cerr << " (" << elapsed << " s elapsed)\n";
     }
   }
 
   const std::vector<bench::Table1Row> rows = bench::table1_rows(records, methods, object_names);
   std::cout << "robot " << robot->name() << ", objects " << o.objects << ", " << o.trials
-            << " trials per object, seed " << o.seed << ", time limit " << o.time_limit_s << " s, edge margin "
+            << " trials per object, seed " << o.seed << ", mu " << o.friction_coefficient << ", l_bar "
+            << o.min_normalized_min_weight << ", time limit " << o.time_limit_s << " s, edge margin "
             << o.edge_margin << " m, " << o.threads << " thread(s)\n";
   bench::print_table1(rows, std::cout);
-
-  if (!o.json_path.empty()) {
-    nlohmann::json summary, per_object;
-    for (const bench::Table1Row& row : rows) {
-      if (row.object == "overall") {
-        summary[row.method] = bench::row_json(row);
-      } else {
-        per_object[row.method][row.object] = bench::row_json(row);
-      }
+  if (!log.failures().empty()) {
+    std::cout << log.failures().size() << " failure(s) recorded (the run went on):\n";
+    for (const nlohmann::json& f : log.failures()) {
+      std::cout << "  " << f["object"].get<std::string>();
+      if (f.contains("method")) std::cout << " / " << f["method"].get<std::string>();
+      if (f.contains("trial")) std::cout << " trial " << f["trial"].get<std::size_t>();
+      std::cout << " (" << f["stage"].get<std::string>() << "): " << f["reason"].get<std::string>() << "\n";
     }
+  }
+
+  nlohmann::json summary = nlohmann::json::object(), per_object = nlohmann::json::object();
+  for (const bench::Table1Row& row : rows) {
+    if (row.object == "overall") {
+      summary[row.method] = bench::row_json(row);
+    } else {
+      per_object[row.method][row.object] = bench::row_json(row);
+    }
+  }
+  log.summary({{"summary", summary}, {"per_object", per_object}, {"failures", log.failures()}});
+  if (!o.json_path.empty()) {
     nlohmann::json document;
     document["robot"] = robot->name();
     document["objects"] = object_names;
-    document["object_sources"] = nlohmann::json::array();
-    for (const bench::BenchObject& object : objects) document["object_sources"].push_back(object.source);
+    document["object_sources"] = object_sources;
     document["methods"] = methods;
     document["coordinate_names"] = robot->coordinate_names();
-    document["options"] = {{"trials", o.trials},     {"seed", o.seed},
-                           {"time_limit_s", o.time_limit_s}, {"max_solves_per_trial", o.max_solves},
-                           {"threads", o.threads},   {"friction_coefficient", o.friction_coefficient},
-                           {"scale", o.scale},       {"table", !robot->has_floating_base()},
-                           {"edge_margin", o.edge_margin}, {"hessian", o.hessian}};
+    document["options"] = {{"trials", o.trials},
+                           {"seed", o.seed},
+                           {"time_limit_s", o.time_limit_s},
+                           {"max_solves_per_trial", o.max_solves},
+                           {"threads", o.threads},
+                           {"friction_coefficient", o.friction_coefficient},
+                           {"min_normalized_min_weight", o.min_normalized_min_weight},
+                           {"scale", o.scale},
+                           {"table", !robot->has_floating_base()},
+                           {"edge_margin", o.edge_margin},
+                           {"hessian", o.hessian}};
 #ifdef FROGGER_WITH_SIM
     if (o.simulate) document["options"]["simulation"] = cli::sim_options_json(sim_options);
 #endif
     document["definitions"] = bench::table1_definitions(o.simulate);
     document["summary"] = summary;
     document["per_object"] = per_object;
+    document["failures"] = log.failures();
     document["trials"] = std::move(trial_records);
     cli::write_json_file(document, o.json_path, "--json");
     std::cerr << "wrote " << o.json_path << "\n";
@@ -290,8 +515,13 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_option("--threads", options.threads, "Worker threads")->check(CLI::Range(1, 1024))->capture_default_str();
-  app.add_option("--mu", options.friction_coefficient, "Friction coefficient")
+  app.add_option("--mu", options.friction_coefficient,
+                 "Friction coefficient of the grasp model and the simulation (the paper's Table I: 0.5)")
       ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--l-bar", options.min_normalized_min_weight,
+                 "FRoGGeR's required m*l* (l_bar in (0, 1]; the paper's Table I: 0.3)")
+      ->check(CLI::Range(1e-9, 1.0))
       ->capture_default_str();
   app.add_option("--scale", options.scale, "Multiply mesh lengths by this")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--hessian", options.hessian,
@@ -302,7 +532,10 @@ int main(int argc, char** argv) {
                  "at the contact must fit inside the object (0: off, at most 0.02)")
       ->check(CLI::Range(0.0, 0.02))
       ->capture_default_str();
-  app.add_option("--json", options.json_path, "Write every trial and the summary to this JSON file");
+  app.add_option("--json", options.json_path, "Write every trial, the failures and the summary to this JSON file");
+  app.add_option("--jsonl", options.jsonl_path,
+                 "Stream one JSON line per trial and failure, then the summary, as they come (default: the --json "
+                 "path + 'l')");
   app.add_flag("--simulate", options.simulate,
                "Pick success: MuJoCo shaky pickup and six-gravity test of every converged grasp");
   app.add_option("--sim-seed", options.sim_seed, "Seed of the simulated shake phases")->capture_default_str();

@@ -85,18 +85,29 @@ def time_cdf(document, path):
 
 
 def print_pick_success(document):
+    """Pick success over all trials (non-converged = failed) and over converged trials (the
+    paper's Table I percentages); trials whose simulation failed are in neither denominator."""
     for method in document["methods"]:
-        trials = [t for t in document["trials"] if t["method"] == method]
+        trials = [t for t in document["trials"] if t["method"] == method and "simulation_error" not in t]
         simulated = [t for t in trials if t.get("simulation") is not None]
+        errors = sum(1 for t in document["trials"] if t["method"] == method and "simulation_error" in t)
         if not simulated:
             print(f"{method}: pick success not measured (run frogger-bench --simulate)")
             continue
         shaky = sum(picked(t, "shaky") for t in simulated)
         gravity = sum(picked(t, "gravity") for t in simulated)
-        n = len(trials)
+        n, c = len(trials), len(simulated)
         print(f"{method}: pick success shaky pickup {shaky}/{n} ({100 * shaky / n:.1f}%), "
               f"six-gravity {gravity}/{n} ({100 * gravity / n:.1f}%) of all trials; "
-              f"{len(simulated)} converged grasps simulated")
+              f"{shaky}/{c} ({100 * shaky / c:.1f}%) and {gravity}/{c} ({100 * gravity / c:.1f}%) of the "
+              f"{c} converged grasps simulated" + (f"; {errors} simulation error(s)" if errors else ""))
+    failures = document.get("failures", [])
+    if failures:
+        print(f"{len(failures)} failure(s) recorded by the run:")
+        for f in failures:
+            where = f["object"] + (f" / {f['method']}" if "method" in f else "") + \
+                (f" trial {f['trial']}" if "trial" in f else "")
+            print(f"  {where} ({f['stage']}): {f['reason']}")
 
 
 def main():

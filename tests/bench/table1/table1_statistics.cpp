@@ -35,6 +35,9 @@ Table1Row table1_row(const std::vector<BenchRecord>& records, const std::string&
     if (record.method != method || (object != "overall" && record.object != object)) continue;
     const TrialResult& trial = record.trial;
     ++row.trials;
+    row.errors += record.error.empty() ? 0 : 1;
+    row.pick_measured = row.pick_measured || record.pick.requested || record.pick.simulated;
+    row.simulation_errors += record.pick.error.empty() ? 0 : 1;
     if (record.pick.simulated) {
       ++row.simulated;
       row.shaky_pickup_successes += record.pick.shaky_pickup ? 1 : 0;
@@ -48,7 +51,7 @@ Table1Row table1_row(const std::vector<BenchRecord>& records, const std::string&
     eps.push_back(trial.result.evaluation.epsilon);
     l_norm.push_back(trial.result.evaluation.normalized_min_weight);
   }
-  row.pick_measured = row.simulated > 0;
+  row.pick_measured = row.pick_measured || row.simulated > 0 || row.simulation_errors > 0;
   row.eps = cli::quartiles(eps);
   row.l_norm = cli::quartiles(l_norm);
   row.time_per_solve_s = cli::quartiles(solve_times);
@@ -71,31 +74,43 @@ std::vector<Table1Row> table1_rows(const std::vector<BenchRecord>& records,
 void print_table1(const std::vector<Table1Row>& rows, std::ostream& out) {
   bool pick = false;
   for (const Table1Row& row : rows) pick = pick || row.pick_measured;
+  bool errors = false;
+  for (const Table1Row& row : rows) errors = errors || row.errors > 0 || row.simulation_errors > 0;
   out << "Table I: median (q1, q3); percentiles by linear interpolation; eps and m*l* over converged\n"
          "trials only; time per solve over every solve (SLSQP + check, no sampling); "
-      << (pick ? "pick success of all\ntrials in MuJoCo (shaky pickup; six-gravity test), non-converged = failed.\n"
+      << (pick ? "pick success in MuJoCo\n(shaky pickup; six-gravity test) of all trials (non-converged = failed) "
+                 "and of converged trials (conv., the paper's).\n"
                : "pick success\nnot measured (frogger-bench --simulate).\n");
   const auto count_text = [](int count, int trials) {
     const double percent = trials > 0 ? 100.0 * count / trials : 0.0;
     return fixed(percent, 1) + "% (" + std::to_string(count) + "/" + std::to_string(trials) + ")";
   };
   const auto line = [&](const std::string& method, const std::string& object, const std::string& converged,
-                        const std::string& shaky, const std::string& gravity, const std::string& eps,
-                        const std::string& l_norm, const std::string& tps, const std::string& solves,
-                        const std::string& total) {
+                        const std::string& shaky, const std::string& shaky_converged, const std::string& gravity,
+                        const std::string& gravity_converged, const std::string& eps, const std::string& l_norm,
+                        const std::string& tps, const std::string& solves, const std::string& total,
+                        const std::string& error_text) {
     out << std::left << std::setw(9) << method << std::setw(22) << object << std::setw(18) << converged;
-    if (pick) out << std::setw(18) << shaky << std::setw(18) << gravity;
+    if (pick) {
+      out << std::setw(18) << shaky << std::setw(20) << shaky_converged << std::setw(18) << gravity << std::setw(20)
+          << gravity_converged;
+    }
     out << std::setw(32) << eps << std::setw(22) << l_norm << std::setw(26) << tps << std::setw(18) << solves
-        << total << "\n";
+        << std::setw(errors ? 24 : 0) << total;
+    if (errors) out << error_text;
+    out << "\n";
   };
-  line("method", "object", "converged", "pick shaky", "pick 6-gravity", "eps x1e3", "m*l*", "time per solve (ms)",
-       "solves", "total time (s)");
+  line("method", "object", "converged", "pick shaky", "pick shaky conv.", "pick 6-gravity", "6-gravity conv.",
+       "eps x1e3", "m*l*", "time per solve (ms)", "solves", "total time (s)", "errors (refine/sim)");
   for (const Table1Row& row : rows) {
     line(row.method, row.object, count_text(row.converged, row.trials),
-         row.pick_measured ? count_text(row.shaky_pickup_successes, row.trials) : "-",
-         row.pick_measured ? count_text(row.gravity_successes, row.trials) : "-", quartiles_text(row.eps, 2, 1e3),
-         quartiles_text(row.l_norm, 2), quartiles_text(row.time_per_solve_s, 1, 1e3), quartiles_text(row.num_solves, 1),
-         quartiles_text(row.total_time_s, 3));
+         row.pick_measured ? count_text(row.shaky_pickup_successes, row.pick_trials()) : "-",
+         row.pick_measured ? count_text(row.shaky_pickup_successes, row.pick_converged_trials()) : "-",
+         row.pick_measured ? count_text(row.gravity_successes, row.pick_trials()) : "-",
+         row.pick_measured ? count_text(row.gravity_successes, row.pick_converged_trials()) : "-",
+         quartiles_text(row.eps, 2, 1e3), quartiles_text(row.l_norm, 2), quartiles_text(row.time_per_solve_s, 1, 1e3),
+         quartiles_text(row.num_solves, 1), quartiles_text(row.total_time_s, 3),
+         std::to_string(row.errors) + "/" + std::to_string(row.simulation_errors));
   }
 }
 
@@ -103,18 +118,25 @@ nlohmann::json row_json(const Table1Row& row) {
   nlohmann::json json = {{"trials", row.trials},
           {"converged", row.converged},
           {"converged_fraction", row.trials > 0 ? static_cast<double>(row.converged) / row.trials : 0.0},
+          {"errors", row.errors},
           {"time_per_solve_s", cli::quartiles_json(row.time_per_solve_s)},
           {"num_solves", cli::quartiles_json(row.num_solves)},
           {"total_time_s", cli::quartiles_json(row.total_time_s)},
           {"l_norm", cli::quartiles_json(row.l_norm)},
           {"eps", cli::quartiles_json(row.eps)}};
   if (row.pick_measured) {
-    const double trials = row.trials > 0 ? static_cast<double>(row.trials) : 1.0;
+    // A rate over no trials is undefined: null, not 0.
+    const auto rate = [](int count, int trials) {
+      return trials > 0 ? nlohmann::json(static_cast<double>(count) / trials) : nlohmann::json(nullptr);
+    };
     json["simulated"] = row.simulated;
+    json["simulation_errors"] = row.simulation_errors;
     json["shaky_pickup_successes"] = row.shaky_pickup_successes;
     json["gravity_successes"] = row.gravity_successes;
-    json["shaky_pickup_success"] = row.shaky_pickup_successes / trials;
-    json["gravity_success"] = row.gravity_successes / trials;
+    json["shaky_pickup_success"] = rate(row.shaky_pickup_successes, row.pick_trials());
+    json["gravity_success"] = rate(row.gravity_successes, row.pick_trials());
+    json["shaky_pickup_success_converged"] = rate(row.shaky_pickup_successes, row.pick_converged_trials());
+    json["gravity_success_converged"] = rate(row.gravity_successes, row.pick_converged_trials());
   }
   return json;
 }
@@ -127,9 +149,13 @@ nlohmann::json table1_definitions(bool pick_measured) {
           {"num_solves", "initial guesses refined per trial, all trials"},
           {"total_time_s", "wall-clock time per trial incl. sampling, all trials"},
           {"percentiles", "linear interpolation between closest ranks (NumPy default, R type 7)"},
-          {"pick_success", pick_measured ? "of all trials (non-converged = failed): the reported grasp held in "
-                                           "MuJoCo through the shaky pickup (shaky_pickup_success) / in all six "
-                                           "gravity directions (gravity_success); see options.simulation"
+          {"errors", "trials whose refinement threw an exception (reason in failures; counted as not converged)"},
+          {"pick_success", pick_measured ? "the reported grasp held in MuJoCo through the shaky pickup "
+                                           "(shaky_pickup_*) / in all six gravity directions (gravity_*): "
+                                           "*_success over all trials (non-converged = failed), "
+                                           "*_success_converged over the simulated converged trials (the paper's "
+                                           "percentages); trials whose simulation failed (simulation_errors, "
+                                           "reason in failures) are in neither denominator; see options.simulation"
                                          : "not measured (frogger-bench --simulate)"}};
 }
 

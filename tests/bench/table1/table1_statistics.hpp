@@ -9,9 +9,13 @@
 //   ε, m·l*          of the reported grasp, over converged trials only;
 //   time per solve   every solve of every trial (SLSQP + independent check, without sampling);
 //   solves, total    per trial, over all trials;
-//   pick success     of all trials (a trial that did not converge is a failed pick, as in the
-//                    paper): the reported grasp passed the shaky pickup / all six gravity
-//                    directions in MuJoCo;
+//   pick success     the reported grasp passed the shaky pickup / all six gravity directions
+//                    in MuJoCo, counted two ways: over all trials (a trial that did not
+//                    converge is a failed pick; frogger-bench's historical figure) and over
+//                    converged trials (the paper's Table I percentages); trials whose
+//                    simulation could not run (a scene error, recorded with its reason) are
+//                    left out of both denominators and counted as simulation errors;
+//   errors           trials whose refinement threw (recorded with the reason; not converged);
 //   percentiles      linear interpolation between closest ranks (NumPy's default).
 
 #include <ostream>
@@ -27,9 +31,14 @@ namespace frogger::bench {
 
 /// The physics check of a trial's grasp (frogger-bench --simulate).
 struct PickOutcome {
-  bool simulated = false;  ///< false: not checked (no --simulate, or the trial did not converge)
+  /// The physics check was asked for (--simulate): the row reports pick success even when no
+  /// trial converged (0 of n).
+  bool requested = false;
+  bool simulated = false;  ///< false: not checked (no --simulate, the trial did not converge, or an error)
   bool shaky_pickup = false;
   bool gravity = false;
+  /// Why the physics check of a converged trial could not run (empty: it ran or was not asked).
+  std::string error;
 };
 
 /// One trial of one method on one object.
@@ -38,6 +47,9 @@ struct BenchRecord {
   std::string method;  ///< "frogger" or "wu"
   TrialResult trial;
   PickOutcome pick;
+  /// Why the trial's refinement failed with an exception (empty: it ran); such a trial counts
+  /// as not converged.
+  std::string error;
 };
 
 /// One line of Table I.
@@ -46,10 +58,16 @@ struct Table1Row {
   std::string object;  ///< "overall" for all objects together
   int trials = 0;
   int converged = 0;
-  int simulated = 0;  ///< trials whose grasp went through the physics check
+  int errors = 0;     ///< trials whose refinement threw
+  int simulated = 0;  ///< converged trials whose grasp went through the physics check
+  int simulation_errors = 0;  ///< converged trials whose physics check could not run
   int shaky_pickup_successes = 0;
   int gravity_successes = 0;
   bool pick_measured = false;  ///< --simulate was on: non-converged trials count as failures
+
+  /// Denominators of the two pick-success rates (see the header comment).
+  int pick_trials() const { return trials - simulation_errors; }
+  int pick_converged_trials() const { return simulated; }
   cli::Quartiles eps;
   cli::Quartiles l_norm;
   cli::Quartiles time_per_solve_s;
@@ -70,9 +88,11 @@ std::vector<Table1Row> table1_rows(const std::vector<BenchRecord>& records,
 /// columns when any row has them).
 void print_table1(const std::vector<Table1Row>& rows, std::ostream& out);
 
-/// The JSON summary of one row: trials, converged, converged_fraction and {median, q1, q3,
-/// count} for time_per_solve_s, num_solves, total_time_s, l_norm, eps; with pick success
-/// measured also simulated, shaky_pickup_success and gravity_success (fractions of trials).
+/// The JSON summary of one row: trials, converged, converged_fraction, errors and {median, q1,
+/// q3, count} for time_per_solve_s, num_solves, total_time_s, l_norm, eps; with pick success
+/// measured also simulated, simulation_errors, the success counts, shaky_pickup_success and
+/// gravity_success (fractions of all trials) and shaky_pickup_success_converged and
+/// gravity_success_converged (fractions of the simulated converged trials).
 nlohmann::json row_json(const Table1Row& row);
 
 /// The definitions above, for the JSON report.

@@ -25,4 +25,7 @@ if(FROGGER_BUILD_BENCHMARKS)
   target_compile_definitions(test_cli_end_to_end PRIVATE
     FROGGER_BENCH_BINARY="$<TARGET_FILE:frogger-bench>")
   add_dependencies(test_cli_end_to_end frogger-bench)
+  if(TARGET frogger_cli_sim)
+    target_compile_definitions(test_cli_end_to_end PRIVATE FROGGER_BENCH_WITH_SIM=1)
+  endif()
 endif()

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -196,6 +197,111 @@ TEST(FroggerBench, BothMethodsOnOneObjectWriteTheSummarySchema) {
     EXPECT_EQ(trial["solve_times_s"].size(), trial["num_solves"].get<std::size_t>());
   }
   fs::remove(json_path);
+}
+
+// An OBJ box [-h, h] (+ offset) times `scale`, outward faces.
+std::string box_obj(double hx, double hy, double hz, double scale = 1.0) {
+  std::ostringstream out;
+  for (int i = 0; i < 8; ++i) {
+    out << "v " << scale * ((i & 1) ? hx : -hx) << " " << scale * ((i & 2) ? hy : -hy) << " "
+        << scale * ((i & 4) ? hz : -hz) << "\n";
+  }
+  const int quads[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+  for (const auto& q : quads) {
+    out << "f " << q[0] + 1 << " " << q[1] + 1 << " " << q[2] + 1 << "\n";
+    out << "f " << q[0] + 1 << " " << q[2] + 1 << " " << q[3] + 1 << "\n";
+  }
+  return out.str();
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  fs::create_directories(path.parent_path());
+  std::ofstream(path) << text;
+}
+
+// One good object among broken ones, on two threads: the run finishes, the good object's
+// results are all there, and every broken one's stage and reason are recorded, in the report
+// and in the JSON-lines stream written as the trials came.
+TEST(FroggerBench, BrokenObjectsAreRecordedAndTheRunGoesOn) {
+  const fs::path root = temp_path("frogger_bench_broken_objects");
+  fs::remove_all(root);
+  write_text(root / "a_good" / "a_good.obj", box_obj(0.03, 0.025, 0.045));
+  // Its convex decomposition in millimetres: 1000 times too large.
+  write_text(root / "b_units" / "b_units.obj", box_obj(0.03, 0.025, 0.045));
+  write_text(root / "b_units" / "collisions" / "b_units_col_0.obj", box_obj(0.03, 0.025, 0.045, 1000.0));
+  // A flat sheet: no volume, no convex hull for the simulation.
+  write_text(root / "c_sheet" / "c_sheet.obj", "v 0 0 0\nv 0.05 0 0\nv 0.05 0.05 0\nv 0 0.05 0\nf 1 2 3\nf 1 3 4\n");
+  write_text(root / "d_broken" / "d_broken.obj", "v 0 0 0\nf 1 2 3\n");  // indices out of range
+  const fs::path json_path = root / "bench.json";
+#ifdef FROGGER_BENCH_WITH_SIM
+  const std::string simulate = " --simulate";
+#else
+  const std::string simulate;
+#endif
+  const RunResult r = run(std::string(FROGGER_BENCH_BINARY) + " --robot allegro_rh --objects " + root.string() +
+                          " --trials 2 --methods frogger --seed 0 --time-limit 5 --max-solves 2 --threads 2" +
+                          simulate + " --json " + json_path.string());
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("failure(s) recorded"));
+  const nlohmann::json doc = read_json(json_path);
+  EXPECT_EQ(doc["per_object"]["frogger"]["a_good"]["trials"], 2);
+  int good_trials = 0;
+  for (const nlohmann::json& trial : doc["trials"]) {
+    if (trial["object"] != "a_good") continue;
+    ++good_trials;
+    EXPECT_FALSE(trial.contains("error")) << trial.dump();
+#ifdef FROGGER_BENCH_WITH_SIM
+    if (trial["converged"].get<bool>()) {
+      EXPECT_TRUE(trial.contains("simulation")) << trial.dump();
+    }
+#endif
+  }
+  EXPECT_EQ(good_trials, 2);
+  const auto failure_of = [&](const std::string& object) {
+    for (const nlohmann::json& f : doc["failures"]) {
+      if (f["object"] == object) return f;
+    }
+    return nlohmann::json();
+  };
+  const nlohmann::json broken = failure_of("d_broken");
+  ASSERT_FALSE(broken.is_null()) << doc["failures"].dump();
+  EXPECT_EQ(broken["stage"], "load");
+  EXPECT_THAT(broken["reason"].get<std::string>(), HasSubstr("d_broken.obj"));
+#ifdef FROGGER_BENCH_WITH_SIM
+  const nlohmann::json units = failure_of("b_units");
+  ASSERT_FALSE(units.is_null()) << doc["failures"].dump();
+  EXPECT_EQ(units["stage"], "collision_geometry");
+  EXPECT_THAT(units["reason"].get<std::string>(), HasSubstr("b_units_col_0.obj"));
+  EXPECT_THAT(units["reason"].get<std::string>(), HasSubstr("wrong units"));
+  const nlohmann::json sheet = failure_of("c_sheet");
+  ASSERT_FALSE(sheet.is_null()) << doc["failures"].dump();
+  EXPECT_EQ(sheet["stage"], "collision_geometry");
+  // b_units' converged grasps were not simulated: counted as simulation errors, not as drops.
+  const nlohmann::json& b_row = doc["per_object"]["frogger"]["b_units"];
+  EXPECT_EQ(b_row["simulation_errors"], b_row["converged"]);
+  EXPECT_EQ(b_row["simulated"], 0);
+  for (const char* key : {"shaky_pickup_success", "shaky_pickup_success_converged", "gravity_success",
+                          "gravity_success_converged"}) {
+    EXPECT_TRUE(doc["summary"]["frogger"].contains(key)) << key;
+  }
+#endif
+
+  // The stream: one line per trial (3 objects loaded x 2 trials) and per failure, the summary last.
+  std::ifstream stream(json_path.string() + "l");
+  ASSERT_TRUE(stream.good());
+  std::vector<nlohmann::json> lines;
+  for (std::string line; std::getline(stream, line);) lines.push_back(nlohmann::json::parse(line));
+  ASSERT_FALSE(lines.empty());
+  int trial_lines = 0, failure_lines = 0;
+  for (const nlohmann::json& line : lines) {
+    trial_lines += line["type"] == "trial" ? 1 : 0;
+    failure_lines += line["type"] == "failure" ? 1 : 0;
+  }
+  EXPECT_EQ(trial_lines, 6);
+  EXPECT_EQ(static_cast<std::size_t>(failure_lines), doc["failures"].size());
+  EXPECT_EQ(lines.back()["type"], "summary");
+  EXPECT_EQ(lines.back()["summary"], doc["summary"]);
+  fs::remove_all(root);
 }
 
 TEST(FroggerBench, BadInputExitsWithStatusTwo) {

@@ -91,5 +91,42 @@ TEST(Table1Statistics, JsonHasTheSummarySchemaAndPrintingShowsEveryRow) {
   EXPECT_NE(text.find("linear interpolation"), std::string::npos);
 }
 
+TEST(Table1Statistics, PickSuccessIsCountedOverAllAndOverConvergedTrials) {
+  std::vector<BenchRecord> records = sample_records();  // frogger: 4 trials, 3 converged
+  for (BenchRecord& record : records) record.pick.requested = true;
+  records[0].pick = {true, true, true, true, {}};    // converged, held in both tests
+  records[1].pick = {true, true, false, true, {}};   // converged, dropped in the shake
+  records[3].pick = {true, false, false, false, "MuJoCo: inertia must have positive eigenvalues"};
+  BenchRecord thrown = make_record("b", "frogger", false, {}, -1.0, -1.0);
+  thrown.error = "refine: boom";
+  thrown.pick.requested = true;
+  records.push_back(thrown);
+  const Table1Row row = table1_row(records, "frogger", "overall");
+  EXPECT_EQ(row.trials, 5);
+  EXPECT_EQ(row.converged, 3);
+  EXPECT_EQ(row.errors, 1);
+  EXPECT_EQ(row.simulated, 2);
+  EXPECT_EQ(row.simulation_errors, 1);
+  const nlohmann::json json = row_json(row);
+  // Over all trials (non-converged = failed), without the one whose simulation failed: 1/4, 2/4.
+  EXPECT_DOUBLE_EQ(json["shaky_pickup_success"].get<double>(), 0.25);
+  EXPECT_DOUBLE_EQ(json["gravity_success"].get<double>(), 0.5);
+  // Over the simulated converged trials (the paper's): 1/2, 2/2.
+  EXPECT_DOUBLE_EQ(json["shaky_pickup_success_converged"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(json["gravity_success_converged"].get<double>(), 1.0);
+  EXPECT_EQ(json["errors"], 1);
+  EXPECT_EQ(json["simulation_errors"], 1);
+  // Asked for but nothing converged: 0 of n, not "not measured".
+  const Table1Row wu = table1_row(records, "wu", "overall");
+  EXPECT_TRUE(wu.pick_measured);
+  EXPECT_DOUBLE_EQ(row_json(wu)["shaky_pickup_success"].get<double>(), 0.0);
+  EXPECT_TRUE(row_json(wu)["shaky_pickup_success_converged"].is_null());
+  std::ostringstream out;
+  print_table1(table1_rows(records, {"frogger"}, {"a", "b"}), out);
+  EXPECT_NE(out.str().find("25.0% (1/4)"), std::string::npos) << out.str();
+  EXPECT_NE(out.str().find("50.0% (1/2)"), std::string::npos) << out.str();
+  EXPECT_NE(out.str().find("1/1"), std::string::npos) << out.str();  // errors refine/sim
+}
+
 }  // namespace
 }  // namespace frogger::bench
