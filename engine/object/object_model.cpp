@@ -64,11 +64,19 @@ std::shared_ptr<const ObjectModel> ObjectModel::build_from_soup(TriangleMesh mes
   clean_mesh(mesh, model->name_, model->report_);
   model->aabb_ = compute_axis_aligned_box(mesh);
   model->obb_ = compute_oriented_box(mesh);
-  model->mass_ = compute_mass_properties(mesh, options.density);
-  require(model->mass_.volume > 0.0 || !model->report_.watertight,
+  require(compute_mass_properties(mesh, options.density).volume > 0.0 || !model->report_.watertight,
           model->name_ + ": the closed mesh encloses no volume (flat or zero-area mesh)");
   model->field_ = std::make_unique<const MeshDistanceField>(std::move(mesh), model->report_.watertight);
   model->mean_edge_length_ = model->field_->mean_edge_length();
+  // An open surface or a triangle soup: the divergence theorem only where it is trustworthy,
+  // else the solid the distance field encloses (never a non-physical inertia).
+  const MeshDistanceField& field = *model->field_;
+  std::string warning;
+  model->mass_ = robust_mass_properties(
+      field.mesh(), model->report_.watertight, options.density,
+      [&field](const Eigen::Vector3d& p) { return field.signed_distance(p) < 0.0; }, model->aabb_, model->obb_,
+      model->name_, warning);
+  if (!warning.empty()) model->report_.warnings.push_back(warning);
   return model;
 }
 

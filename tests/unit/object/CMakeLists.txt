@@ -20,3 +20,8 @@ frogger_add_test(object_mesh_loader_hardening_test SOURCES mesh_loader_hardening
   LIBS frogger_object frogger_robot assimp::assimp LABELS unit)
 set_tests_properties(object_mesh_loader_hardening_test PROPERTIES
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_assimp.supp")
+# Mass properties of open surfaces and soups; convex decompositions that must fit their mesh.
+frogger_add_test(object_mass_properties_test SOURCES mass_properties_test.cpp
+  LIBS frogger_object LABELS unit)
+frogger_add_test(object_convex_pieces_fit_test SOURCES convex_pieces_fit_test.cpp
+  LIBS frogger_object LABELS unit)
