@@ -1,6 +1,8 @@
 #pragma once
 // Grasp map G = [G_1 ... G_nc] (6 x 3nc), G_i = [R_i ; [p_i]x R_i], mapping contact-frame forces
-// f_i to object wrenches [force; torque about the object origin O], and its contact derivatives.
+// f_i to object wrenches [force; torque about the point the positions p_i are measured from —
+// the object origin O for p_OC, the torque reference R for p_i − p_OR], and its contact
+// derivatives.
 
 #include <Eigen/Core>
 #include <vector>

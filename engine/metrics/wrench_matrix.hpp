@@ -1,7 +1,10 @@
 #pragma once
 // Wrench matrix W (6 x m, m = nc * ns): column i*ns + k is the primitive wrench of edge k of the
-// friction pyramid at contact i, w_ik = G_i f_k = [R_i f_k ; p_i x R_i f_k] (torque about the
-// object origin O, unscaled). Derivatives with respect to contacts and, chained, to q.
+// friction pyramid at contact i, w_ik = G_i f_k = [R_i f_k ; p_i x R_i f_k] (unscaled), the
+// torque about the point the positions p_i are measured from: the origin of O for p_OC, the
+// torque reference R for p_RC = p_OC − p_OR (how the refiner calls it, RefineScene::p_OR()).
+// Derivatives with respect to contacts and, chained, to q (a constant shift of p leaves them
+// unchanged).
 
 #include <Eigen/Core>
 #include <array>

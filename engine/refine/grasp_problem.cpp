@@ -28,6 +28,7 @@ GraspProblem::GraspProblem(RefineScenePtr scene)
 
   J_WC_.setZero(3, nq);
   p_OC_.setZero(3, nc);
+  p_RC_.setZero(3, nc);
   n_OC_.setZero(3, nc);
   contact_kinematics_.dn_dp.setZero(3, 3 * nc);
   contact_kinematics_.J.setZero(3 * nc, nq);
@@ -137,7 +138,9 @@ void GraspProblem::evaluate_contacts(const Eigen::Ref<const Eigen::VectorXd>& q)
     equality_.segment(coupling_row(), num_coupling).noalias() = robot.coupling_A() * q;
     equality_.segment(coupling_row(), num_coupling) += robot.coupling_b();
   }
-  compute_wrench_matrix(scene_->pyramid(), p_OC_, n_OC_, /*with_derivatives=*/true, wrench_);
+  // Torques about p_OR: a constant shift of the positions, so dW/dq keeps the form of §4.
+  p_RC_ = p_OC_.colwise() - scene_->p_OR();
+  compute_wrench_matrix(scene_->pyramid(), p_RC_, n_OC_, /*with_derivatives=*/true, wrench_);
 }
 
 void GraspProblem::evaluate_min_weight() {

@@ -14,7 +14,9 @@
 //                      d_k − min(φ_k, a)   k = 0..K−1    collision pairs of the CollisionScene (m)
 //
 // Contact point p_i: the fingertip's p_LC in the world (forward kinematics), then in the object
-// frame O; J_i = R_OW J_W,i. Inward normal n_i = −ŝ/‖ŝ‖ with ŝ the SDF's smooth gradient field,
+// frame O; J_i = R_OW J_W,i. Wrenches take torques about the scene's reference point p_OR
+// (RefineOptions::torque_reference): W is built from p_i − p_OR, whose Jacobian is J_i too.
+// Inward normal n_i = −ŝ/‖ŝ‖ with ŝ the SDF's smooth gradient field,
 // ∂n_i/∂p_i = −(I − n nᵀ) ∇²s / ‖ŝ‖. ∂l*/∂W = ν w*ᵀ (MinWeightLp) is chained to q through the
 // contact positions and normals (contact_chain_rule.hpp). Edge margin (edge_margin.hpp, r =
 // RefineOptions::edge_margin): c_i = p_i + r n̄_i, d/dq [r + s(c_i)] = ∇s(c_i)ᵀ (I + r ∂n̄_i/∂p_i) J_i,
@@ -117,6 +119,7 @@ class GraspProblem {
   SdfResult ball_sdf_;  // at the edge-margin ball centre c_i
   Eigen::Matrix3Xd J_WC_;  // 3 × nq, one fingertip at a time
   Eigen::Matrix3Xd p_OC_, n_OC_;
+  Eigen::Matrix3Xd p_RC_;  // p_OC − p_OR: contacts relative to the torque reference (the wrenches' input)
   ContactKinematics contact_kinematics_;
   WrenchMatrixData wrench_;
   ContactGradient metric_gradient_;

@@ -76,8 +76,9 @@ GraspEvaluation GraspValidator::evaluate(const Eigen::Ref<const Eigen::VectorXd>
   v.surface = out.surface_distances.cwiseAbs().maxCoeff();
 
   // Metrics on a cold LP, so nothing depends on the solver's warm-start history.
-  compute_wrench_matrix(scene_->pyramid(), out.contact_points_O, out.contact_normals_O,
-                        /*with_derivatives=*/false, wrench_);
+  // Torques about the scene's reference point, as the solver took them.
+  const Eigen::Matrix3Xd p_RC = out.contact_points_O.colwise() - scene_->p_OR();
+  compute_wrench_matrix(scene_->pyramid(), p_RC, out.contact_normals_O, /*with_derivatives=*/false, wrench_);
   lp_.clear_warm_start();
   const MinWeightResult& lp = lp_.solve(wrench_.W, /*warm_start=*/false);
   out.normalized_min_weight =

@@ -36,8 +36,8 @@ struct GraspEvaluation {
   ConstraintViolations violations;
   /// Name of the first group out of tolerance ("surface", "collision", ...); empty if feasible.
   std::string first_violated;
-  /// m·l* from a cold LP solve at the contacts (both methods); kFailedNormalizedMinWeight if the
-  /// LP has no solution.
+  /// m·l* from a cold LP solve at the contacts (both methods; torques about RefineScene::p_OR(),
+  /// as for ε and h_fc); kFailedNormalizedMinWeight if the LP has no solution.
   double normalized_min_weight = 0.0;
   /// h_fc (computed for both methods).
   double force_closure_residual = 0.0;

@@ -37,11 +37,28 @@ const char* to_string(RefineMethod method) {
   return "unknown";
 }
 
+const char* to_string(TorqueReference reference) {
+  switch (reference) {
+    case TorqueReference::kCenterOfMass: return "com";
+    case TorqueReference::kObjectOrigin: return "origin";
+  }
+  return "unknown";
+}
+
+TorqueReference parse_torque_reference(const std::string& name, const std::string& field) {
+  if (name == "com") return TorqueReference::kCenterOfMass;
+  if (name == "origin") return TorqueReference::kObjectOrigin;
+  throw InputError(field + ": '" + name + "' is not a torque reference (valid: com, origin)");
+}
+
 void validate_refine_options(const RefineOptions& o) {
   if (o.method != RefineMethod::kFrogger && o.method != RefineMethod::kWu) {
     reject("method", "must be kFrogger or kWu", static_cast<double>(o.method));
   }
   require_positive("friction_coefficient (mu)", o.friction_coefficient);
+  if (o.torque_reference != TorqueReference::kCenterOfMass && o.torque_reference != TorqueReference::kObjectOrigin) {
+    reject("torque_reference", "must be kCenterOfMass or kObjectOrigin", static_cast<double>(o.torque_reference));
+  }
   if (o.pyramid_sides < 3 || o.pyramid_sides > 64) {
     reject("pyramid_sides (ns)", "must be in [3, 64]", o.pyramid_sides);
   }

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <string>
 
 #include "collision/collision_settings.hpp"
 #include "object/sdf_query.hpp"
@@ -20,6 +21,27 @@ enum class RefineMethod : std::uint8_t {
 
 /// "frogger" or "wu".
 const char* to_string(RefineMethod method);
+
+/// The point R the torques of the wrenches are taken about (method.md §2: w = [f ; (p − p_OR) × f]).
+/// Moving R maps every wrench by the same invertible linear map [f; τ] ↦ [f; τ − c × f], which
+/// leaves the min-weight LP's feasible set {w : W w = 0, 1ᵀw = 1} unchanged: l*, its gradient
+/// and so FRoGGeR's solutions do not depend on R (checked in test_torque_reference.cpp). What
+/// does: Ferrari–Canny ε (a ball in wrench space) and the baseline's h_fc = min ‖G f‖² (+ its
+/// regularization), i.e. the Wu baseline's solutions and the reported ε.
+enum class TorqueReference : std::uint8_t {
+  /// The object's centre of mass (ObjectModel::mass_properties(); the origin for primitives):
+  /// the point the object's weight acts at, independent of where the mesh file put O.
+  kCenterOfMass,
+  /// The origin of the object frame O, as in the paper and the authors' code (for the
+  /// reproduction; for a YCB mesh O is an arbitrary point, often far from the object).
+  kObjectOrigin,
+};
+
+/// "com" or "origin".
+const char* to_string(TorqueReference reference);
+
+/// InputError naming `field` unless `name` is "com" or "origin".
+TorqueReference parse_torque_reference(const std::string& name, const std::string& field);
 
 /// Tolerances of the final, independent feasibility check at q* (not of the solver's steps).
 struct RefineTolerances {
@@ -41,6 +63,8 @@ struct RefineOptions {
   double friction_coefficient = 0.7;       ///< μ > 0
   int pyramid_sides = 4;                   ///< ns ≥ 3
   double min_normalized_min_weight = 0.3;  ///< l̄ in (0, 1]: required m·l* (FRoGGeR)
+  /// The point torques are taken about in l*, its gradient, ε, h_fc (Wu) and the check at q*.
+  TorqueReference torque_reference = TorqueReference::kCenterOfMass;
 
   // Collision constraints φ_k ≥ d_k.
   double min_distance = 1e-3;           ///< d_min ≥ 0 for every pair but fingertip–object (m)

@@ -27,6 +27,10 @@ RefineScenePtr RefineScene::create(RobotModelPtr robot, std::shared_ptr<const Ob
   require(!robot->fingertips().empty(),
           "RefineScene: robot '" + robot->name() + "' has no fingertips");
   require(is_rigid(X_WO), "RefineScene: X_WO must be a finite rigid transform");
+  require(options.torque_reference != TorqueReference::kCenterOfMass ||
+              object->mass_properties().center_of_mass.allFinite(),
+          "RefineScene: RefineOptions.torque_reference = com, but the centre of mass of '" + object->name() +
+              "' is not finite");
   if (options.table) {
     const AxisAlignedBox& box = object->bounding_box();
     double lowest_z = std::numeric_limits<double>::infinity();
@@ -51,6 +55,8 @@ RefineScene::RefineScene(RobotModelPtr robot, std::shared_ptr<const ObjectModel>
       X_OW_(X_WO.inverse(Eigen::Isometry)),
       options_(options),
       pyramid_(options.friction_coefficient, options.pyramid_sides),
+      p_OR_(options.torque_reference == TorqueReference::kCenterOfMass ? object_->mass_properties().center_of_mass
+                                                                        : Eigen::Vector3d::Zero()),
       collision_scene_(std::make_shared<const CollisionScene>(robot_, object_, X_WO,
                                                               collision_settings(options))) {}
 

@@ -22,7 +22,8 @@ using RefineScenePtr = std::shared_ptr<const RefineScene>;
 class RefineScene {
  public:
   /// Validates the options (InputError naming the field), requires non-null models, a robot
-  /// with at least one fingertip, a finite rigid X_WO (pose of the object O in the world W) and,
+  /// with at least one fingertip, a finite rigid X_WO (pose of the object O in the world W), a
+  /// finite centre of mass when torques are taken about it and,
   /// with options.table, an object that does not reach below the table plane z = 0.
   static RefineScenePtr create(RobotModelPtr robot, std::shared_ptr<const ObjectModel> object,
                                const Eigen::Isometry3d& X_WO, const RefineOptions& options);
@@ -35,6 +36,10 @@ class RefineScene {
   const Eigen::Isometry3d& X_OW() const { return X_OW_; }
   const RefineOptions& options() const { return options_; }
   const FrictionPyramid& pyramid() const { return pyramid_; }
+  /// p_OR: the point torques are taken about (RefineOptions::torque_reference), in O. Every
+  /// wrench is built from the contact positions relative to it, p_i − p_OR (a constant shift:
+  /// derivatives with respect to q keep their form).
+  const Eigen::Vector3d& p_OR() const { return p_OR_; }
   const CollisionScenePtr& collision_scene() const { return collision_scene_; }
 
   int nq() const { return robot_->nq(); }
@@ -52,6 +57,7 @@ class RefineScene {
   Eigen::Isometry3d X_OW_;
   RefineOptions options_;
   FrictionPyramid pyramid_;
+  Eigen::Vector3d p_OR_ = Eigen::Vector3d::Zero();
   CollisionScenePtr collision_scene_;
 };
 

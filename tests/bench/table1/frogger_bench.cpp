@@ -72,6 +72,7 @@ struct BenchOptions {
   double scale = 1.0;
   std::string hessian = "smooth";
   double edge_margin = 0.0;  // RefineOptions::edge_margin (m), 0: off
+  std::string torque_reference = to_string(RefineOptions{}.torque_reference);  // com | origin
   std::string json_path;
   std::string jsonl_path;
   bool simulate = false;
@@ -330,6 +331,7 @@ int run_bench(const BenchOptions& o) {
   base_options.trial_time_limit_s = o.time_limit_s;
   base_options.max_solves_per_trial = o.max_solves;
   base_options.edge_margin = o.edge_margin;
+  base_options.torque_reference = parse_torque_reference(o.torque_reference, "--torque-reference");
   // The same seed for every (object, method): both methods start from the same guesses.
   base_options.seed = o.seed;
   validate_refine_options(base_options);  // bad values are bad input (exit 2), not per-object failures
@@ -339,7 +341,8 @@ int run_bench(const BenchOptions& o) {
   std::cerr << "frogger-bench: robot " << robot->name() << ", " << objects.size() << " object(s), "
             << o.trials << " trial(s) each, methods " << o.methods << ", seed " << o.seed << ", mu "
             << o.friction_coefficient << ", l_bar " << o.min_normalized_min_weight << ", time limit "
-            << o.time_limit_s << " s, edge margin " << o.edge_margin << " m, " << o.threads << " thread(s)\n";
+            << o.time_limit_s << " s, edge margin " << o.edge_margin << " m, torques about "
+            << o.torque_reference << ", " << o.threads << " thread(s)\n";
   if (!jsonl_path.empty()) std::cerr << "frogger-bench: streaming results to " << jsonl_path << "\n";
   std::vector<bench::BenchRecord> records;
   std::vector<std::string> object_names;
@@ -441,7 +444,7 @@ int run_bench(const BenchOptions& o) {
   std::cout << "robot " << robot->name() << ", objects " << o.objects << ", " << o.trials
             << " trials per object, seed " << o.seed << ", mu " << o.friction_coefficient << ", l_bar "
             << o.min_normalized_min_weight << ", time limit " << o.time_limit_s << " s, edge margin "
-            << o.edge_margin << " m, " << o.threads << " thread(s)\n";
+            << o.edge_margin << " m, torques about " << o.torque_reference << ", " << o.threads << " thread(s)\n";
   bench::print_table1(rows, std::cout);
   if (!log.failures().empty()) {
     std::cout << log.failures().size() << " failure(s) recorded (the run went on):\n";
@@ -479,6 +482,7 @@ int run_bench(const BenchOptions& o) {
                            {"scale", o.scale},
                            {"table", !robot->has_floating_base()},
                            {"edge_margin", o.edge_margin},
+                           {"torque_reference", o.torque_reference},
                            {"hessian", o.hessian}};
 #ifdef FROGGER_WITH_SIM
     if (o.simulate) document["options"]["simulation"] = cli::sim_options_json(sim_options);
@@ -531,6 +535,11 @@ int main(int argc, char** argv) {
                  "Keep every contact this far (m) from convex edges and tips: a ball of this radius tangent "
                  "at the contact must fit inside the object (0: off, at most 0.02)")
       ->check(CLI::Range(0.0, 0.02))
+      ->capture_default_str();
+  app.add_option("--torque-reference", options.torque_reference,
+                 "Point the wrenches' torques are taken about: com (centre of mass) or origin (the object frame's "
+                 "origin, the paper's)")
+      ->check(CLI::IsMember({"com", "origin"}))
       ->capture_default_str();
   app.add_option("--json", options.json_path, "Write every trial, the failures and the summary to this JSON file");
   app.add_option("--jsonl", options.jsonl_path,

@@ -94,6 +94,37 @@ TEST(MinWeightLp, SignMatchesForceClosureFromQhull) {
   EXPECT_GT(open, 30);
 }
 
+// The torque reference point (RefineOptions::torque_reference): wrenches built from p − c are
+// T W with T = [I 0; −[c]× I] invertible, so {w : W w = 0} and l* do not change (GLPK agrees);
+// ε, a ball in wrench space, does.
+TEST(MinWeightLp, ValueDoesNotDependOnTheTorqueReferenceButEpsilonDoes) {
+  std::mt19937 rng(2024);
+  const FrictionPyramid pyramid(0.5, 4);
+  MinWeightLp lp;
+  WrenchMatrixData about_origin, about_c;
+  int epsilon_changed = 0, closures = 0;
+  for (int k = 0; k < 40; ++k) {
+    const testing::SphereContacts contacts = testing::random_sphere_contacts(rng, 4, 0.04, Eigen::Vector3d(0.02, 0, 0));
+    const Eigen::Vector3d c = 0.05 * testing::random_unit(rng);
+    compute_wrench_matrix(pyramid, contacts.p, contacts.n, false, about_origin);
+    const Eigen::Matrix3Xd p_RC = contacts.p.colwise() - c;
+    compute_wrench_matrix(pyramid, p_RC, contacts.n, false, about_c);
+    const MinWeightResult a = lp.solve(about_origin.W);
+    const MinWeightResult b = lp.solve(about_c.W);
+    ASSERT_EQ(a.status, LpStatus::kOptimal);
+    ASSERT_EQ(b.status, LpStatus::kOptimal);
+    EXPECT_NEAR(a.l, b.l, 1e-12) << "instance " << k;
+    EXPECT_NEAR(b.l, frogger::testing::glpk_min_weight(about_c.W).l, 1e-9) << "instance " << k;
+    if (a.l > 0.0) {
+      ++closures;
+      const double e_a = ferrari_canny_epsilon(about_origin.W).epsilon, e_b = ferrari_canny_epsilon(about_c.W).epsilon;
+      epsilon_changed += std::abs(e_a - e_b) > 1e-6 * std::max(e_a, e_b) ? 1 : 0;
+    }
+  }
+  EXPECT_GT(closures, 0);
+  EXPECT_EQ(epsilon_changed, closures);
+}
+
 TEST(MinWeightLp, KnownValues) {
   MinWeightLp solver;
   // Columns +-e_r: uniform weights balance, l* = 1/m.

@@ -10,6 +10,10 @@
 //     for the sign) for meshes;
 //   - contact normals: central differences of the hand-written SDF (primitives); on meshes the
 //     validator's normal, checked against the nearest triangle's face normal;
+//   - the torque reference point (RefineOptions::torque_reference): the origin, or the centre of
+//     mass — zero for the primitives (symmetric about O), a tetrahedron sum about O (not the
+//     engine's reference point) for a closed mesh, the engine's value for an open one (its
+//     fallbacks are tested in tests/unit/object);
 //   - the wrench matrix from method.md §2 (contact frame from ζ = (1.2, 2.3, 3.4)), the
 //     min-weight LP by GLPK (FRoGGeR), or for the Wu baseline a GLPK LP that bounds
 //     min ‖G f‖∞ over a pyramid circumscribing the friction cone (a necessary condition of
@@ -293,6 +297,25 @@ inline Eigen::Matrix3d angle_axis_rotation(const Eigen::Vector3d& omega) {
   return theta == 0.0 ? Eigen::Matrix3d::Identity() : Eigen::AngleAxisd(theta, omega / theta).toRotationMatrix();
 }
 
+// The point torques are taken about, computed here (see the header comment).
+inline Eigen::Vector3d oracle_torque_reference(const RefineScene& scene) {
+  const ObjectModel& object = scene.object();
+  if (scene.options().torque_reference == TorqueReference::kObjectOrigin) return Eigen::Vector3d::Zero();
+  if (object.primitive() != nullptr) return Eigen::Vector3d::Zero();
+  if (!object.report().watertight) return scene.p_OR();
+  // Centroid of the solid: Σ V_t (a + b + c) / 4 / Σ V_t over the tetrahedra (O, a, b, c).
+  const TriangleMesh& mesh = object.mesh();
+  double volume = 0.0;
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3i& t : mesh.faces) {
+    const Eigen::Vector3d &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+    const double v = a.dot(b.cross(c)) / 6.0;
+    volume += v;
+    moment += v * (a + b + c) / 4.0;
+  }
+  return moment / volume;
+}
+
 // What failed, space separated; empty when the grasp passes.
 inline std::string independent_check(const RefineScene& scene, const RefineResult& result,
                                      const IndependentRobot& oracle) {
@@ -381,6 +404,11 @@ inline std::string independent_check(const RefineScene& scene, const RefineResul
   }
   std::vector<Eigen::Matrix3d> R_OC;
   for (int i = 0; i < nc; ++i) R_OC.push_back(method_contact_frame(n_OC[static_cast<size_t>(i)]));
+  // Torques about the reference point R: positions relative to it.
+  const Eigen::Vector3d p_OR = oracle_torque_reference(scene);
+  if (!((p_OR - scene.p_OR()).norm() <= 1e-9)) failures += " torque_reference";
+  std::vector<Eigen::Vector3d> p_RC(p_OC);
+  for (Eigen::Vector3d& p : p_RC) p -= p_OR;
   if (options.method == RefineMethod::kFrogger) {
     const int ns = scene.pyramid().num_sides();
     const double mu = scene.pyramid().mu();
@@ -390,13 +418,13 @@ inline std::string independent_check(const RefineScene& scene, const RefineResul
         const double angle = 2.0 * M_PI * k / ns;
         const Eigen::Vector3d f_C = Eigen::Vector3d(mu * std::cos(angle), mu * std::sin(angle), 1.0) / std::sqrt(1.0 + mu * mu);
         const Eigen::Vector3d f_O = R_OC[static_cast<size_t>(i)] * f_C;
-        W.col(i * ns + k) << f_O, p_OC[static_cast<size_t>(i)].cross(f_O);
+        W.col(i * ns + k) << f_O, p_RC[static_cast<size_t>(i)].cross(f_O);
       }
     }
     const double l = glpk_min_weight_value(W);
     if (!(nc * ns * l >= options.min_normalized_min_weight - tol.min_weight - 1e-7)) failures += " min_weight";
   } else {
-    const double residual = glpk_min_residual_outer_cone(R_OC, p_OC, scene.pyramid().mu());
+    const double residual = glpk_min_residual_outer_cone(R_OC, p_RC, scene.pyramid().mu());
     if (!(residual <= std::sqrt(tol.force_closure) + 1e-7)) failures += " force_closure";
   }
 

@@ -195,6 +195,29 @@ TEST(GraspProblemGradients, FroggerArmOnTable) {
   check_problem(test::make_scene("fr3_allegro_rh", "analytic_box", options), 2, 14, "arm_table");
 }
 
+// Torques about a reference point away from O: the builtin cone mesh (centred at half height,
+// its centre of mass 22.5 mm below O), about its centre of mass (the default) and about O.
+TEST(GraspProblemGradients, FroggerAllegroNearConeAboutItsCenterOfMass) {
+  const RefineScenePtr scene = test::make_scene("allegro_rh", "cone");
+  ASSERT_EQ(scene->options().torque_reference, TorqueReference::kCenterOfMass);
+  ASSERT_GT(scene->p_OR().norm(), 0.02);
+  check_problem(scene, 2, 15, "cone_com");
+}
+
+TEST(GraspProblemGradients, FroggerAllegroNearConeAboutItsOrigin) {
+  RefineOptions options;
+  options.torque_reference = TorqueReference::kObjectOrigin;
+  const RefineScenePtr scene = test::make_scene("allegro_rh", "cone", options);
+  ASSERT_EQ(scene->p_OR(), Eigen::Vector3d::Zero());
+  check_problem(scene, 2, 15, "cone_origin");
+}
+
+TEST(GraspProblemGradients, WuAllegroNearConeAboutItsCenterOfMass) {
+  RefineOptions options;
+  options.method = RefineMethod::kWu;
+  check_problem(test::make_scene("allegro_rh", "cone", options), 2, 16, "wu_cone_com");
+}
+
 TEST(GraspProblemGradients, CacheServesRepeatedPoints) {
   const RefineScenePtr scene = test::make_scene("allegro_rh", "analytic_sphere");
   GraspProblem problem(scene);

@@ -117,6 +117,18 @@ TEST(RefineEndToEnd, AllegroOnRawMeshWithAHole) {
            "open_cylinder", 3, 1);
 }
 
+// A mesh whose centre of mass is 22.5 mm from O: the independent check recomputes the torque
+// reference (its own tetrahedron sum) and the metric about it, and about the origin.
+TEST(RefineEndToEnd, AllegroOnConeAboutTheCenterOfMassAndTheOrigin) {
+  const auto object = load_builtin_object("cone");
+  for (const TorqueReference reference : {TorqueReference::kCenterOfMass, TorqueReference::kObjectOrigin}) {
+    RefineOptions options = trial_options();
+    options.torque_reference = reference;
+    run_case(RefineScene::create(test::robot_named("allegro_rh"), object, Eigen::Isometry3d::Identity(), options),
+             std::string("cone_") + to_string(reference), 3, 1);
+  }
+}
+
 TEST(RefineEndToEnd, WuMethodOnBox) {
   RefineOptions options = trial_options();
   options.method = RefineMethod::kWu;
