@@ -117,15 +117,23 @@ TEST(RefineEndToEnd, AllegroOnRawMeshWithAHole) {
            "open_cylinder", 3, 1);
 }
 
-// A mesh whose centre of mass is 22.5 mm from O: the independent check recomputes the torque
-// reference (its own tetrahedron sum) and the metric about it, and about the origin.
-TEST(RefineEndToEnd, AllegroOnConeAboutTheCenterOfMassAndTheOrigin) {
-  const auto object = load_builtin_object("cone");
+// A mesh whose centre of mass is 38 mm from O (the tessellated cylinder moved in its file, put
+// back at the world origin by X_WO): the independent check recomputes the torque reference (its
+// own tetrahedron sum) and the metric about it, and about the origin.
+TEST(RefineEndToEnd, AllegroOnOffsetMeshAboutTheCenterOfMassAndTheOrigin) {
+  const Eigen::Vector3d d(0.02, -0.01, 0.03);
+  TriangleMesh mesh = builtin_object_mesh("cylinder");
+  for (Eigen::Vector3d& v : mesh.vertices) v += d;
+  const auto object = ObjectModel::from_mesh(mesh, "offset_cylinder");
+  ASSERT_TRUE(object->report().watertight);
+  ASSERT_GT(object->mass_properties().center_of_mass.norm(), 0.035);
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  X_WO.translation() = -d;
   for (const TorqueReference reference : {TorqueReference::kCenterOfMass, TorqueReference::kObjectOrigin}) {
     RefineOptions options = trial_options();
     options.torque_reference = reference;
-    run_case(RefineScene::create(test::robot_named("allegro_rh"), object, Eigen::Isometry3d::Identity(), options),
-             std::string("cone_") + to_string(reference), 3, 1);
+    run_case(RefineScene::create(test::robot_named("allegro_rh"), object, X_WO, options),
+             std::string("offset_cylinder_") + to_string(reference), 3, 1);
   }
 }
 
