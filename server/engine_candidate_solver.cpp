@@ -48,6 +48,8 @@ RefineOptions to_engine_options(const RefineSettings& s) {
   o.tolerances.coupling = s.tolerances.coupling;
   o.tolerances.edge_margin = s.tolerances.edge_margin;
   o.edge_margin = s.edge_margin;
+  o.torque_reference =
+      s.torques_about_center_of_mass ? TorqueReference::kCenterOfMass : TorqueReference::kObjectOrigin;
   o.xtol_rel = s.xtol_rel;
   o.xtol_abs = s.xtol_abs;
   o.max_evaluations = s.max_evaluations;

@@ -142,6 +142,13 @@ RefineSettings to_refine_settings(const v1::RefineOptions& options, const std::s
       throw InputError(field + ".hessian_method: unknown value " +
                        std::to_string(options.hessian_method()));
   }
+  switch (options.torque_reference()) {
+    case v1::TORQUE_REFERENCE_UNSPECIFIED:
+    case v1::TORQUE_REFERENCE_CENTER_OF_MASS: s.torques_about_center_of_mass = true; break;
+    case v1::TORQUE_REFERENCE_OBJECT_ORIGIN: s.torques_about_center_of_mass = false; break;
+    default:
+      throw InputError(field + ".torque_reference: unknown value " + std::to_string(options.torque_reference()));
+  }
   if (options.has_friction_coefficient()) {
     s.friction_coefficient =
         positive_at_most(options.friction_coefficient(), 10.0, field + ".friction_coefficient", "");

@@ -45,6 +45,8 @@ struct RefineSettings {
   std::uint64_t seed = 0;
   HessianMethod hessian_method = HessianMethod::kSmooth;
   double edge_margin = 0.0;  ///< r (m), 0: off
+  /// Torques about the object's centre of mass (true, the engine's default) or its origin.
+  bool torques_about_center_of_mass = true;
 };
 
 /// The seed of candidate `index` of a request seeded with `request_seed`: the engine's

@@ -85,6 +85,9 @@ std::vector<CheckedGrasp> evaluate_remotely(const EvaluateCommandOptions& o, con
   request.mutable_options()->set_method(method == "wu" ? v1::METHOD_WU : v1::METHOD_FROGGER);
   request.mutable_options()->set_table(setting.on_table);
   if (file.edge_margin > 0.0) request.mutable_options()->set_edge_margin(file.edge_margin);
+  if (file.torque_reference == "origin") {
+    request.mutable_options()->set_torque_reference(v1::TORQUE_REFERENCE_OBJECT_ORIGIN);
+  }
   for (const SavedGrasp& grasp : file.grasps) {
     const std::vector<double> q = canonical_q(robot, grasp.q, grasp.R_ref);
     request.add_grasps()->mutable_q()->mutable_values()->Assign(q.begin(), q.end());
@@ -115,6 +118,7 @@ int run_evaluate(const EvaluateCommandOptions& o) {
     RefineOptions options;
     options.method = method == "wu" ? RefineMethod::kWu : RefineMethod::kFrogger;
     options.edge_margin = file.edge_margin;  // checked again as it was refined
+    options.torque_reference = parse_torque_reference(file.torque_reference, "options.torque_reference");
     const GraspSetting setting = make_grasp_setting(robot, object, options);
     for (const SavedGrasp& grasp : file.grasps) {
       require(grasp.q.size() == robot->nq(), o.grasp_file + ": grasp " + std::to_string(grasp.index) + " has " +

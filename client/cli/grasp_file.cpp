@@ -57,6 +57,12 @@ GraspFile parse_grasp_file(const nlohmann::json& document, const std::string& so
       require(document["options"]["edge_margin"].is_number(), "options.edge_margin: not a number");
       file.edge_margin = document["options"]["edge_margin"].get<double>();
     }
+    if (document.contains("options") && document["options"].contains("torque_reference")) {
+      const nlohmann::json& reference = document["options"]["torque_reference"];
+      require(reference.is_string() && (reference == "com" || reference == "origin"),
+              "options.torque_reference: must be \"com\" or \"origin\"");
+      file.torque_reference = reference.get<std::string>();
+    }
     const bool local = document.contains("trials");
     const char* list = local ? "trials" : "results";
     require(document.contains(list) && document[list].is_array(), "neither 'trials' nor 'results' is an array");

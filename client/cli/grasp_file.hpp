@@ -28,6 +28,9 @@ struct GraspFile {
   std::string object_spec;  ///< the --object the grasps were made for
   double scale = 1.0;
   double edge_margin = 0.0;  ///< options.edge_margin of `frogger refine` (m), 0 when absent
+  /// options.torque_reference of `frogger refine` ("com" or "origin"); "origin" when absent
+  /// (files written before the option took torques about the object origin).
+  std::string torque_reference = "origin";
   std::string method = "frogger";
   std::vector<SavedGrasp> grasps;
 };

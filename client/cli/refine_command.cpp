@@ -44,6 +44,7 @@ struct RefineCommandOptions {
   double scale = 1.0;
   int max_evaluations = 0;  // 0: the default (RefineOptions::max_evaluations)
   double edge_margin = 0.0;  // RefineOptions::edge_margin (m), 0: off
+  std::string torque_reference = to_string(RefineOptions{}.torque_reference);  // com | origin
 #ifdef FROGGER_REMOTE_MODE
   RemoteConnection connection;  // server empty: in-process
   std::string candidates_path;  // remote refine: candidates from a file
@@ -162,6 +163,7 @@ int run_remote(const RefineCommandOptions& o) {
   remote.time_limit_s = o.generate ? o.trial_time_limit_s : 0.0;
   remote.max_evaluations = o.max_evaluations;
   remote.edge_margin = o.edge_margin;
+  remote.torques_about_origin = o.torque_reference == "origin";  // CLI11 checked: com or origin
   remote.json_path = o.json_path;
   remote.candidates_path = o.candidates_path;
   return run_remote_refine(remote);
@@ -189,6 +191,7 @@ int run_refine(const RefineCommandOptions& o) {
     options.max_solves_per_trial = o.max_solves_per_trial;
     if (o.max_evaluations > 0) options.max_evaluations = o.max_evaluations;
     options.edge_margin = o.edge_margin;
+    options.torque_reference = parse_torque_reference(o.torque_reference, "--torque-reference");
     options.seed = o.seed;
     const GraspSetting setting = make_grasp_setting(robot, object, options);
 
@@ -225,6 +228,7 @@ int run_refine(const RefineCommandOptions& o) {
                              {"max_solves_per_trial", used.max_solves_per_trial},
                              {"table", used.table},
                              {"edge_margin", used.edge_margin},
+                             {"torque_reference", to_string(used.torque_reference)},
                              {"scale", o.scale}};
       nlohmann::json records = nlohmann::json::array();
       for (std::size_t i = 0; i < trials.size(); ++i) {
@@ -304,6 +308,12 @@ void add_trial_command(CLI::App& app, int& exit_status, bool generate) {
                    "Keep every contact this far (m) from convex edges and tips: a ball of this radius "
                    "tangent at the contact must fit inside the object (0: off, at most 0.02)")
       ->check(CLI::Range(0.0, 0.02))
+      ->capture_default_str();
+  command
+      ->add_option("--torque-reference", options->torque_reference,
+                   "Point the wrenches' torques are taken about: com (the object's centre of mass) or origin "
+                   "(the object frame's origin, the paper's)")
+      ->check(CLI::IsMember({"com", "origin"}))
       ->capture_default_str();
   command->add_option("--scale", options->scale, "Multiply every object length by this (e.g. 0.001 for mm meshes)")
       ->check(CLI::PositiveNumber)

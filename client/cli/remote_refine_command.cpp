@@ -77,6 +77,7 @@ void fill_options(const RemoteRefineOptions& o, bool on_table, v1::RefineOptions
   if (o.friction_coefficient > 0.0) options->set_friction_coefficient(o.friction_coefficient);
   if (o.max_evaluations > 0) options->set_max_evaluations(static_cast<std::uint32_t>(o.max_evaluations));
   if (o.edge_margin > 0.0) options->set_edge_margin(o.edge_margin);
+  if (o.torques_about_origin) options->set_torque_reference(v1::TORQUE_REFERENCE_OBJECT_ORIGIN);
 }
 
 }  // namespace
@@ -171,7 +172,9 @@ int run_remote_refine(const RemoteRefineOptions& o) {
       document["method"] = o.method;
       document["seed"] = o.seed;
       // What `frogger evaluate` needs to check the grasps again as they were refined.
-      document["options"] = {{"scale", o.scale}, {"edge_margin", o.edge_margin}};
+      document["options"] = {{"scale", o.scale},
+                             {"edge_margin", o.edge_margin},
+                             {"torque_reference", o.torques_about_origin ? "origin" : "com"}};
       document["coordinate_names"] = robot->coordinate_names();
       nlohmann::json records = nlohmann::json::array();
       for (const v1::GraspResult& result : results) records.push_back(grasp_result_json(result));

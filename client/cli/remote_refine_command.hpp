@@ -43,6 +43,7 @@ struct RemoteRefineOptions {
   double time_limit_s = 0.0;          ///< generate: total limit (0: the server's default)
   int max_evaluations = 0;            ///< 0: the server's default
   double edge_margin = 0.0;           ///< RefineOptions.edge_margin (m); 0: off
+  bool torques_about_origin = false;  ///< RefineOptions.torque_reference = OBJECT_ORIGIN
   std::string json_path;
   /// refine: candidates from this JSON file ({"candidates": [[q...], ...]}, canonical order and
   /// form) instead of sampled ones.

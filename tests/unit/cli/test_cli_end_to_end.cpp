@@ -157,6 +157,19 @@ TEST(CliRefine, BadInputExitsWithStatusTwoAndNamesTheOption) {
   EXPECT_EQ(run(kFrogger + " refine --help").exit_status, 0);
 }
 
+TEST(CliRefine, TorqueReferenceIsAnOptionAndRecordedInTheReport) {
+  const fs::path json_path = temp_path("cli_refine_torque_reference.json");
+  fs::remove(json_path);
+  const RunResult r = run(kFrogger + " refine --robot allegro_rh --object analytic_sphere --n 1 --seed 0" +
+                          " --time-limit 10 --torque-reference origin --json " + json_path.string());
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  EXPECT_EQ(read_json(json_path)["options"]["torque_reference"], "origin");
+  fs::remove(json_path);
+  const RunResult bad = run(kFrogger + " refine --robot allegro_rh --object analytic_sphere --torque-reference centroid");
+  EXPECT_EQ(bad.exit_status, 2) << bad.output;
+  EXPECT_THAT(bad.output, HasSubstr("--torque-reference"));
+}
+
 #ifdef FROGGER_BENCH_BINARY
 TEST(FroggerBench, BothMethodsOnOneObjectWriteTheSummarySchema) {
   const fs::path json_path = temp_path("frogger_bench_sphere.json");
