@@ -94,6 +94,7 @@ GraspController::GraspController(const SimScene& scene)
   M_.resize(3 * nc_, 3 * nc_);
   M_ldlt_ = Eigen::LDLT<Eigen::MatrixXd>(3 * nc_);
   w_des_.resize(6);
+  M_full_.resize(model_.nv, model_.nv);
   tau0_.resize(nj_);
   u_.resize(nj_);
   Ju_.resize(3 * nc_);
@@ -101,6 +102,11 @@ GraspController::GraspController(const SimScene& scene)
   tau_.resize(nj_);
   no_solve_.f = Eigen::VectorXd::Zero(3 * nc_);
   last_qp_ = &no_solve_;
+}
+
+void GraspController::set_base_acceleration(const Eigen::Vector3d& a_WB, const Eigen::Vector3d& alpha_W) {
+  a_WB_ = a_WB;
+  alpha_W_ = alpha_W;
 }
 
 void GraspController::hold_current_pose(const mjData& data) {
@@ -153,8 +159,25 @@ void GraspController::control(mjData& data, const Eigen::Vector3d& g_W, bool han
     }
   }
 
-  // w_des: cancel the object's weight, PD on its pose relative to the palm-carried reference.
+  // Feed-forward of the base's acceleration: the hand's inverse dynamics for its joints at rest
+  // relative to the palm, [M (q̈_base, 0) + c]_hand (qfrc_bias: no gravity in the model).
   const Eigen::Isometry3d X_WP = scene_.palm_pose(data);
+  const int base = scene_.base_body();
+  const Eigen::Matrix3d R_WB = body_rotation(data.xmat + 9 * base);
+  const Eigen::Vector3d p_WB(data.xpos[3 * base], data.xpos[3 * base + 1], data.xpos[3 * base + 2]);
+  if (options_.controller_base_acceleration_feedforward) {
+    mj_fullM(&model_, M_full_.data(), data.qM);
+    const int bdof = model_.body_dofadr[base];
+    Eigen::Matrix<double, 6, 1> qacc_b;
+    qacc_b.head<3>() = a_WB_;                       // free joint: linear, world frame
+    qacc_b.tail<3>() = R_WB.transpose() * alpha_W_;  // angular, base frame
+    for (int k = 0; k < nj_; ++k) {
+      const int dof = joint_dof_[static_cast<size_t>(k)];
+      tau0_[k] += M_full_.row(dof).segment<6>(bdof).dot(qacc_b) + data.qfrc_bias[dof];
+    }
+  }
+
+  // w_des: cancel the object's weight, PD on its pose relative to the palm-carried reference.
   const Eigen::Isometry3d X_WO_des = X_WP * X_PO_ref_;
   const Eigen::Vector3d p_cm_O(model_.body_ipos[3 * object], model_.body_ipos[3 * object + 1],
                                model_.body_ipos[3 * object + 2]);
@@ -172,6 +195,13 @@ void GraspController::control(mjData& data, const Eigen::Vector3d& g_W, bool han
   const Eigen::Matrix3d I_W = R_WI * I_body_ * R_WI.transpose();
   w_des_.head<3>() = -mass_ * g_W + mass_ * (kp * e_p + kd * (v_des - v_Ocm));
   w_des_.tail<3>() = I_W * (kp * e_R + kd * (omega_P - omega_O));
+  if (options_.controller_base_acceleration_feedforward) {
+    // The desired pose moves rigidly with the base: its acceleration at the centre of mass.
+    const Eigen::Vector3d r = p_WOcm - p_WB;
+    const Eigen::Vector3d a_des = a_WB_ + alpha_W_.cross(r) + omega_P.cross(omega_P.cross(r));
+    w_des_.head<3>() += mass_ * a_des;
+    w_des_.tail<3>() += I_W * alpha_W_ + omega_P.cross(I_W * omega_P);
+  }
   w_des_ *= ramp;
 
   GraspForceQpParameters parameters = parameters_;

@@ -21,6 +21,15 @@
 //   rotation vector), ė from MuJoCo's velocities (mj_objectVelocity) of the object and of the
 //   palm: the desired pose moves with the palm, so the desired velocity is that of the palm's
 //   frame at the object's centre of mass.
+// - Base-acceleration feed-forward (SimOptions::controller_base_acceleration_feedforward): the
+//   desired pose moves rigidly with the hand base, whose acceleration (a_B, α) the trajectory
+//   gives (set_base_acceleration). The hand joints get the inverse dynamics of the fingers at
+//   rest relative to the palm, [M (q̈_B, 0) + c]_hand (M, c = qfrc_bias from MuJoCo, links and
+//   armature), added unprojected like τ_g, so the fingers' own inertia follows the palm instead
+//   of loading the grasp; w_des gets the object's share, [m a_des; I_W α + ω × I_W ω], a_des
+//   the acceleration of the palm-fixed point at the centre of mass. Without it, in a shake the
+//   fingers' d'Alembert forces (tens of times the object's for a light object) act on the
+//   object against a PD whose stiffness is only the object's inertia × ω².
 // All buffers are sized in the constructor; control() allocates nothing of its own, only
 // DenseActiveSetQp's objective temporary, once per QP solve
 // (tests/unit/sim/test_grasp_controller_allocation.cpp counts).
@@ -42,6 +51,11 @@ class GraspController {
  public:
   /// InputError unless the scene's options select the grasp controller.
   explicit GraspController(const SimScene& scene);
+
+  /// The hand base's commanded acceleration (its origin's, world frame; angular, world frame),
+  /// from the base trajectory; zero until set. Used with
+  /// SimOptions::controller_base_acceleration_feedforward.
+  void set_base_acceleration(const Eigen::Vector3d& a_WB, const Eigen::Vector3d& alpha_W);
 
   /// The desired object pose from now on: the object's current pose relative to the palm.
   void hold_current_pose(const mjData& data);
@@ -83,6 +97,8 @@ class GraspController {
   Eigen::MatrixXd G_, A_, J_, M_;
   Eigen::LDLT<Eigen::MatrixXd> M_ldlt_;
   Eigen::VectorXd w_des_, tau0_, u_, Ju_, y_, tau_;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> M_full_;  // nv × nv, MuJoCo's layout
+  Eigen::Vector3d a_WB_ = Eigen::Vector3d::Zero(), alpha_W_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace frogger

@@ -99,6 +99,7 @@ class Episode {
   // One step; false when MuJoCo diverged.
   bool step() {
     if (controller_) {
+      update_base_acceleration();
       // The controller reads the state after mj_step1's kinematics and velocities.
       mj_step1(&model_, data_.get());
       controller_->control(*data_, gravity_, scene_.spec().options.controller_hand_gravity, ramp_);
@@ -111,6 +112,27 @@ class Episode {
       if (!std::isfinite(data_->qpos[i])) return false;
     }
     return true;
+  }
+
+  // The base target's acceleration from its last three poses (second differences of the
+  // commanded trajectory, centred one step back), for the controller's feed-forward.
+  void update_base_acceleration() {
+    const mjtNum* pos = data_->mocap_pos + 3 * scene_.base_target_mocap();
+    const mjtNum* quat = data_->mocap_quat + 4 * scene_.base_target_mocap();
+    const Eigen::Vector3d p(pos[0], pos[1], pos[2]);
+    const Eigen::Matrix3d R = Eigen::Quaterniond(quat[0], quat[1], quat[2], quat[3]).toRotationMatrix();
+    if (history_ == 0) p_hist_[0] = p_hist_[1] = p, R_hist_[0] = R_hist_[1] = R;
+    const double dt = model_.opt.timestep;
+    const Eigen::AngleAxisd turn_now(R * R_hist_[1].transpose()), turn_before(R_hist_[1] * R_hist_[0].transpose());
+    const Eigen::Vector3d omega_now = turn_now.angle() * turn_now.axis() / dt;
+    const Eigen::Vector3d omega_before = turn_before.angle() * turn_before.axis() / dt;
+    if (history_ >= 2) {
+      controller_->set_base_acceleration((p - 2.0 * p_hist_[1] + p_hist_[0]) / (dt * dt),
+                                         (omega_now - omega_before) / dt);
+    }
+    p_hist_[0] = p_hist_[1], p_hist_[1] = p;
+    R_hist_[0] = R_hist_[1], R_hist_[1] = R;
+    history_ = std::min(history_ + 1, 2);
   }
 
   // Runs for `duration` seconds calling `before(t_phase)` ahead of each step and `after()` after
@@ -191,6 +213,9 @@ class Episode {
   std::unique_ptr<GraspController> controller_;
   Eigen::Vector3d gravity_ = Eigen::Vector3d::Zero();
   double ramp_ = 0.0;
+  std::array<Eigen::Vector3d, 2> p_hist_;
+  std::array<Eigen::Matrix3d, 2> R_hist_;
+  int history_ = 0;
 };
 
 ShakyPickupResult shaky_pickup(const SimScene& scene, const SimulationStop& should_stop, int& fingertips_in_contact,

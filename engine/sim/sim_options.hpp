@@ -64,6 +64,10 @@ struct SimOptions {
   /// damped second-order system at this natural frequency, times the object's mass / inertia.
   double controller_pose_frequency_hz = 5.0;
   double controller_pose_damping_ratio = 1.0;
+  /// Feed-forward of the hand base's commanded acceleration: the fingers' inverse dynamics at
+  /// rest relative to the palm on the hand joints, the object's share in w_des
+  /// (grasp_controller.hpp); false: quasi-static (gravity compensation only, as the paper).
+  bool controller_base_acceleration_feedforward = true;
   /// Null-space joint PD toward q* (N m/rad, N m s/rad), projected by N(J_c).
   double controller_null_stiffness = 3.0;
   double controller_null_damping = 0.05;

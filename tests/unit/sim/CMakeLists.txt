@@ -24,6 +24,11 @@ frogger_add_test(test_grasp_controller_allocation
   LIBS frogger_sim
   LABELS unit)
 
+frogger_add_test(test_grasp_controller_feedforward
+  SOURCES test_grasp_controller_feedforward.cpp
+  LIBS frogger_sim
+  LABELS unit)
+
 frogger_add_test(test_grasp_simulation
   SOURCES test_grasp_simulation.cpp
   LIBS frogger_sim frogger_refine
