@@ -54,8 +54,19 @@ std::optional<FieldViolation> field_violation_of(std::string_view message) {
                         std::string(message.substr(rest + 2))};
 }
 
+grpc::Status resource_exhausted(const std::string& message, bool retryable) {
+  const grpc::Status status(grpc::StatusCode::RESOURCE_EXHAUSTED, message);
+  if (retryable) return with_error_details(status);
+  // Details without RetryInfo: with_error_details leaves a status that has details alone.
+  google::rpc::Status details;
+  details.set_code(static_cast<int>(status.error_code()));
+  details.set_message(message);
+  return grpc::Status(status.error_code(), message, details.SerializeAsString());
+}
+
 grpc::Status with_error_details(const grpc::Status& status,
                                 std::chrono::milliseconds retry_delay) {
+  if (!status.error_details().empty()) return status;  // already decided (resource_exhausted)
   google::rpc::Status details;
   if (status.error_code() == grpc::StatusCode::INVALID_ARGUMENT) {
     const std::optional<FieldViolation> violation = field_violation_of(status.error_message());

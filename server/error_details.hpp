@@ -34,8 +34,13 @@ std::optional<FieldViolation> field_violation_of(std::string_view message);
 /// How long a client told RESOURCE_EXHAUSTED should wait before it retries.
 inline constexpr std::chrono::milliseconds kRetryDelay{1000};
 
-/// `status` with the details above attached (unchanged when none apply or it is OK).
+/// `status` with the details above attached (unchanged when none apply, it is OK, or it already
+/// carries details).
 grpc::Status with_error_details(const grpc::Status& status,
                                 std::chrono::milliseconds retry_delay = kRetryDelay);
+
+/// RESOURCE_EXHAUSTED with `message`; with RetryInfo only when `retryable` (something that
+/// could fit later), without it for what can never fit (larger than the whole budget).
+grpc::Status resource_exhausted(const std::string& message, bool retryable);
 
 }  // namespace frogger::server

@@ -363,7 +363,7 @@ grpc::Status GraspService::RegisterRobot(grpc::ServerContext* context,
     try {
       registered = ctx_.registry->register_robot(source, registration_cancelled(context));
     } catch (const CacheBudgetError& error) {
-      return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED, error.what());
+      return resource_exhausted(error.what(), error.retryable());
     } catch (const RegistrationCancelled& error) {
       return grpc::Status(grpc::StatusCode::CANCELLED, error.what());  // DEADLINE_EXCEEDED: handle()
     }
@@ -386,7 +386,7 @@ grpc::Status GraspService::RegisterObject(grpc::ServerContext* context,
     try {
       registered = ctx_.registry->register_object(source, registration_cancelled(context));
     } catch (const CacheBudgetError& error) {
-      return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED, error.what());
+      return resource_exhausted(error.what(), error.retryable());
     } catch (const RegistrationCancelled& error) {
       return grpc::Status(grpc::StatusCode::CANCELLED, error.what());  // DEADLINE_EXCEEDED: handle()
     }

@@ -14,9 +14,16 @@ namespace frogger::server {
 
 /// Something that does not fit the memory budget (--cache-mb), alone or next to what is in use.
 /// The service answers RESOURCE_EXHAUSTED with the message, which states the budget.
+/// `retryable` is false for something larger than the whole budget: retrying cannot help, so
+/// the answer carries no google.rpc.RetryInfo.
 class CacheBudgetError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit CacheBudgetError(const std::string& message, bool retryable = true)
+      : std::runtime_error(message), retryable_(retryable) {}
+  bool retryable() const { return retryable_; }
+
+ private:
+  bool retryable_;
 };
 
 /// The one memory budget of a server (--cache-mb), as the caches of derived data see it.

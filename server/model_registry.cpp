@@ -123,7 +123,8 @@ class BudgetReservation {
     if (bytes > budget) {
       throw CacheBudgetError(what_ + ": " + stage + " needs an estimated " + mebibytes(bytes) +
                              ", more than " + budget_text(budget) +
-                             "; raise --cache-mb or register a smaller model");
+                             "; raise --cache-mb or register a smaller model",
+                             /*retryable=*/false);
     }
     cache_.release(std::exchange(bytes_, 0));
     // Frees scenes nobody uses (and with them the models only they held) until it fits.
@@ -154,7 +155,8 @@ void require_fits(std::size_t model_bytes, std::size_t budget, const std::string
   if (model_bytes > budget) {
     throw CacheBudgetError(what + ": needs an estimated " + mebibytes(model_bytes) +
                            ", more than " + budget_text(budget) +
-                           "; raise --cache-mb or register a smaller model");
+                           "; raise --cache-mb or register a smaller model",
+                           /*retryable=*/false);
   }
 }
 

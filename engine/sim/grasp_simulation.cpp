@@ -55,6 +55,7 @@ class Episode {
     const PalmFrame& palm = spec.robot->palm();
     pivot_ = scene.palm_pose(*data_) * palm.p_LO;
     object_mass_ = model_.body_mass[scene.object_body()];
+    p_OCom_ = Eigen::Map<const Eigen::Vector3d>(model_.body_ipos + 3 * scene.object_body());
   }
 
   mjData& data() { return *data_; }
@@ -198,7 +199,11 @@ class Episode {
   }
 
   Eigen::Isometry3d object_in_palm() const { return scene_.palm_pose(*data_).inverse() * scene_.object_pose(*data_); }
-  Eigen::Vector3d object_position() const { return scene_.object_pose(*data_).translation(); }
+  /// The object's centre of mass in the world (not its body frame, the mesh's origin, which
+  /// for a scan can lie far from the object: turning about the COM would read as a drift).
+  Eigen::Vector3d object_position() const { return scene_.object_pose(*data_) * p_OCom_; }
+  /// The centre of mass in the object's frame.
+  const Eigen::Vector3d& p_OCom() const { return p_OCom_; }
 
  private:
   const SimScene& scene_;
@@ -209,6 +214,7 @@ class Episode {
   Eigen::Isometry3d target0_;
   Eigen::Vector3d pivot_;
   double object_mass_ = 0.0;
+  Eigen::Vector3d p_OCom_ = Eigen::Vector3d::Zero();
   bool unstable_ = false;
   std::unique_ptr<GraspController> controller_;
   Eigen::Vector3d gravity_ = Eigen::Vector3d::Zero();
@@ -241,7 +247,8 @@ ShakyPickupResult shaky_pickup(const SimScene& scene, const SimulationStop& shou
   bool failed = false;
   const auto monitor = [&] {
     const Eigen::Isometry3d X_PO = episode.object_in_palm();
-    const double translation = (X_PO.translation() - X_PO_ref.translation()).norm();
+    // The centre of mass's motion in the palm frame.
+    const double translation = (X_PO * episode.p_OCom() - X_PO_ref * episode.p_OCom()).norm();
     const double rotation = rotation_angle(X_PO_ref.linear().transpose() * X_PO.linear());
     result.max_translation_m = std::max(result.max_translation_m, translation);
     result.max_rotation_rad = std::max(result.max_rotation_rad, rotation);

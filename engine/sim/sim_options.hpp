@@ -101,14 +101,14 @@ struct SimOptions {
   double shake_frequency_hz = 2.0;
   double shake_time_s = 2.0;
   /// Success when, from the end of the settle phase on, the object never moves relative to the
-  /// palm by more than these.
+  /// palm by more than these (translation of its centre of mass, rotation of its frame).
   double max_translation_m = 0.02;
   double max_rotation_rad = 0.2618;  ///< 15°
 
   // --- Six-gravity test (BODex) --------------------------------------------------------------
   bool run_gravity_test = true;
   double gravity_test_time_s = 1.0;       ///< per direction ±x, ±y, ±z, base held still
-  double gravity_test_max_drift_m = 0.02; ///< success when the object stays within this
+  double gravity_test_max_drift_m = 0.02; ///< success when the object's COM stays within this
 
   /// Seed of the perturbation phases; the same seed gives the same outcome.
   std::uint64_t seed = 0;

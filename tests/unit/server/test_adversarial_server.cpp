@@ -952,6 +952,8 @@ TEST(AdversarialServerBudget, AModelLargerThanTheCacheBudgetIsResourceExhausted)
   EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << describe(status);
   EXPECT_NE(status.error_message().find("cache-mb"), std::string::npos) << status.error_message();
   EXPECT_NE(status.error_message().find("1.0 MiB"), std::string::npos) << status.error_message();
+  // Larger than the whole budget: retrying cannot help, so no RetryInfo.
+  EXPECT_FALSE(frogger::ClientError("RegisterObject", status).retry_delay().has_value());
   // A model that fits registers and stays usable.
   request.mutable_mesh()->set_data(kCubeObj);
   grpc::ClientContext c2;

@@ -455,6 +455,17 @@ long refined_candidates(int metrics_port) {
   return at == std::string::npos ? 0 : std::stol(response->body.substr(at + key.size()));
 }
 
+// ListModels calls a replica has answered: frogger_requests_total{method="ListModels",code="OK"}.
+long answered_list_models(int metrics_port) {
+  httplib::Client http("127.0.0.1", metrics_port);
+  http.set_connection_timeout(2);
+  const auto response = http.Get("/metrics");
+  if (!response || response->status != 200) return -1;
+  const std::string key = "frogger_requests_total{method=\"ListModels\",code=\"OK\"} ";
+  const auto at = response->body.find(key);
+  return at == std::string::npos ? 0 : std::stol(response->body.substr(at + key.size()));
+}
+
 // Scale-out on loopback with the C++ client: three replicas behind one round_robin channel
 // (a target list), 300 candidates in chunks, one replica SIGKILLed mid-batch. Every candidate
 // gets exactly one result, the one a single replica computes, and every replica served some.
@@ -476,7 +487,15 @@ TEST(ClientScaleOut, BatchSurvivesAReplicaKilledMidBatch) {
   options.target = targets;
   options.connect_timeout = std::chrono::seconds(20);
   Client client(options);
-  for (int i = 0; i < 6; ++i) client.list_models();  // every subchannel connects
+  // Every subchannel connected: round_robin spreads only over READY ones, so on a loaded machine
+  // a replica still connecting would get none of the batch. Call until each has answered one.
+  const auto connect_deadline = Clock::now() + std::chrono::seconds(30);
+  for (bool all = false; !all && Clock::now() < connect_deadline;) {
+    client.list_models();
+    all = true;
+    for (int port : metrics_ports) all = all && answered_list_models(port) > 0;
+  }
+  for (int port : metrics_ports) ASSERT_GT(answered_list_models(port), 0) << "replica with metrics port " << port << " never answered";
   v1::RegisterObjectRequest box;
   box.mutable_primitive()->mutable_box()->mutable_size()->set_x(0.06);
   box.mutable_primitive()->mutable_box()->mutable_size()->set_y(0.06);
