@@ -91,8 +91,10 @@ GraspController::GraspController(const SimScene& scene)
   G_.resize(6, 3 * nc_);
   A_.resize(nj_, 3 * nc_);
   J_.resize(3 * nc_, nj_);
-  M_.resize(3 * nc_, 3 * nc_);
-  M_ldlt_ = Eigen::LDLT<Eigen::MatrixXd>(3 * nc_);
+  M_.setIdentity(3 * nc_, 3 * nc_);
+  // Sizes the factorization's storage once. (Assigning a fresh LDLT(n) would copy its
+  // uninitialised `info` field: undefined behaviour that UBSan reports.)
+  M_ldlt_.compute(M_);
   w_des_.resize(6);
   M_full_.resize(model_.nv, model_.nv);
   tau0_.resize(nj_);

@@ -444,26 +444,25 @@ int free_port() {
   return ntohs(address.sin_port);
 }
 
-// Candidates a replica has refined: frogger_candidate_duration_seconds_count{kind="refine"}.
-long refined_candidates(int metrics_port) {
+// The value of the counter `key` on a replica's metrics endpoint, 0 when absent, -1 when the
+// endpoint does not answer.
+long metrics_counter(int metrics_port, const std::string& key) {
   httplib::Client http("127.0.0.1", metrics_port);
   http.set_connection_timeout(2);
   const auto response = http.Get("/metrics");
   if (!response || response->status != 200) return -1;
-  const std::string key = "frogger_candidate_duration_seconds_count{kind=\"refine\"} ";
-  const auto at = response->body.find(key);
-  return at == std::string::npos ? 0 : std::stol(response->body.substr(at + key.size()));
+  const auto at = response->body.find(key + " ");
+  return at == std::string::npos ? 0 : std::stol(response->body.substr(at + key.size() + 1));
 }
 
-// ListModels calls a replica has answered: frogger_requests_total{method="ListModels",code="OK"}.
+// Candidates a replica has refined.
+long refined_candidates(int metrics_port) {
+  return metrics_counter(metrics_port, "frogger_candidate_duration_seconds_count{kind=\"refine\"}");
+}
+
+// ListModels calls a replica has answered.
 long answered_list_models(int metrics_port) {
-  httplib::Client http("127.0.0.1", metrics_port);
-  http.set_connection_timeout(2);
-  const auto response = http.Get("/metrics");
-  if (!response || response->status != 200) return -1;
-  const std::string key = "frogger_requests_total{method=\"ListModels\",code=\"OK\"} ";
-  const auto at = response->body.find(key);
-  return at == std::string::npos ? 0 : std::stol(response->body.substr(at + key.size()));
+  return metrics_counter(metrics_port, "frogger_requests_total{method=\"ListModels\",code=\"OK\"}");
 }
 
 // Scale-out on loopback with the C++ client: three replicas behind one round_robin channel
