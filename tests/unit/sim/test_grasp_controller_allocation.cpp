@@ -16,6 +16,7 @@
 #include "sim/sim_scene.hpp"
 
 #include "documented_skip.hpp"
+#include "sphere_off_hand_spec.hpp"
 
 // AddressSanitizer owns malloc: a replacement that forwards to glibc would hand ASan memory it
 // did not allocate. Counting is off there and the test skips with the documented marker.
@@ -57,14 +58,7 @@ namespace {
 
 TEST(GraspControllerAllocation, ControlStepAllocatesOnlyTheQpObjectiveTemporary) {
   if (!FROGGER_COUNTING_MALLOC) GTEST_SKIP() << FROGGER_SKIP_SANITIZER << " allocation counting is off under AddressSanitizer";
-  SimSceneSpec spec;
-  spec.robot = load_builtin_robot("allegro_rh");
-  spec.object = ObjectModel::from_primitive(Primitive::sphere(0.04));
-  spec.object_geometry = object_collision_geometry(*spec.object);
-  spec.q = 0.5 * (spec.robot->q_lower() + spec.robot->q_upper());
-  spec.q.head<3>().setZero();
-  spec.X_WO.translation() = Eigen::Vector3d(0.0, 0.0, 0.3);  // off the hand: the step runs all the same
-  const SimScene scene(spec);
+  const SimScene scene(test::sphere_off_hand_spec());
   MjDataPtr data = scene.make_data();
   GraspController controller(scene);
   const Eigen::Vector3d g(0.0, 0.0, -9.81);

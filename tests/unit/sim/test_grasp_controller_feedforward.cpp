@@ -13,18 +13,13 @@
 #include "sim/grasp_controller.hpp"
 #include "sim/object_collision.hpp"
 #include "sim/sim_scene.hpp"
+#include "sphere_off_hand_spec.hpp"
 
 namespace frogger {
 namespace {
 
 SimSceneSpec free_hand_spec(bool feedforward) {
-  SimSceneSpec spec;
-  spec.robot = load_builtin_robot("allegro_rh");
-  spec.object = ObjectModel::from_primitive(Primitive::sphere(0.04));
-  spec.object_geometry = object_collision_geometry(*spec.object);
-  spec.q = 0.5 * (spec.robot->q_lower() + spec.robot->q_upper());
-  spec.q.head<3>().setZero();
-  spec.X_WO.translation() = Eigen::Vector3d(0.0, 0.0, 0.3);  // off the hand: no contact
+  SimSceneSpec spec = test::sphere_off_hand_spec();  // no contact
   spec.options.controller_null_stiffness = 0.0;
   spec.options.controller_null_damping = 0.0;
   spec.options.controller_hand_gravity = false;
