@@ -106,17 +106,51 @@ bool open_mesh_mass_properties_trustworthy(const TriangleMesh& mesh, const MassP
   return true;
 }
 
+std::array<int, 3> grid_cell_counts(const Vector3d& extent, int target_cells) {
+  // Cubic cells of edge h with prod(extent / h) = target_cells, except that an axis shorter
+  // than 8 cells gets exactly 8 and the others share what is left of the budget. The total
+  // stays within a few percent of max(target_cells, 512) however flat or thin the box is (a
+  // fuzzed near-planar mesh must not ask for millions of cells).
+  constexpr int kMinimumCells = 8;
+  std::array<bool, 3> fixed{false, false, false};
+  double h = 0.0;
+  for (int round = 0; round < 3; ++round) {
+    double free_product = 1.0, budget = std::max(1.0, static_cast<double>(target_cells));
+    int free_axes = 0;
+    for (std::size_t a = 0; a < 3; ++a) {
+      if (fixed[a]) {
+        budget /= kMinimumCells;
+      } else {
+        free_product *= extent[static_cast<Eigen::Index>(a)];
+        ++free_axes;
+      }
+    }
+    if (free_axes == 0) break;
+    h = std::pow(free_product / std::max(budget, 1.0), 1.0 / free_axes);
+    bool changed = false;
+    for (std::size_t a = 0; a < 3; ++a) {
+      if (!fixed[a] && extent[static_cast<Eigen::Index>(a)] / h < kMinimumCells) {
+        fixed[a] = true;
+        changed = true;
+      }
+    }
+    if (!changed) break;
+  }
+  std::array<int, 3> n{};
+  for (std::size_t a = 0; a < 3; ++a) {
+    const double along = fixed[a] || !(h > 0.0) ? kMinimumCells : std::ceil(extent[static_cast<Eigen::Index>(a)] / h);
+    n[a] = std::max(kMinimumCells, static_cast<int>(std::min(along, 1.0e6)));
+  }
+  return n;
+}
+
 MassProperties grid_mass_properties(const std::function<bool(const Vector3d&)>& inside, const AxisAlignedBox& box,
                                     double density, int target_cells) {
   MassProperties result;
   result.density = density;
   const Vector3d extent = (box.upper - box.lower).cwiseMax(0.0);
   if (!(extent.minCoeff() > 0.0) || !extent.allFinite() || target_cells < 1) return result;
-  // Cubic-ish cells of about box volume / target_cells, at least 8 along each axis.
-  double h = std::cbrt(extent.prod() / target_cells);
-  h = std::min(h, extent.minCoeff() / 8.0);
-  std::array<int, 3> n{};
-  for (int a = 0; a < 3; ++a) n[static_cast<size_t>(a)] = std::max(8, static_cast<int>(std::ceil(extent[a] / h)));
+  const std::array<int, 3> n = grid_cell_counts(extent, target_cells);
   const Vector3d cell(extent.x() / n[0], extent.y() / n[1], extent.z() / n[2]);
   const double cell_volume = cell.prod();
 

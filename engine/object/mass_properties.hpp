@@ -6,6 +6,7 @@
 // object's signed distance field encloses, integrated on a grid, else the solid oriented
 // bounding box — always something a physics engine accepts.
 
+#include <array>
 #include <functional>
 #include <string>
 
@@ -44,6 +45,11 @@ bool is_physically_valid(const MassProperties& m);
 /// by (hole area × distance between the points) / 3, inconsistently oriented faces by far more.
 bool open_mesh_mass_properties_trustworthy(const TriangleMesh& mesh, const MassProperties& m,
                                            double relative_tolerance = 0.01);
+
+/// Cells along each axis of a grid of about max(target_cells, 8^3) cells over a box of
+/// `extent`: cubic cells, except that an axis shorter than 8 of them gets 8 (so a flat or thin
+/// box never asks for more cells than the budget).
+std::array<int, 3> grid_cell_counts(const Eigen::Vector3d& extent, int target_cells);
 
 /// Mass properties of the solid {p : inside(p)} within `box`, by the midpoint rule on a grid of
 /// about `target_cells` cells (each axis at least 8 cells; a cell inside contributes its

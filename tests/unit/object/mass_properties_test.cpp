@@ -6,6 +6,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <Eigen/Geometry>
 #include <cmath>
 
@@ -172,6 +174,30 @@ TEST(MassProperties, GridIntegralOfASphereMatchesTheAnalyticValues) {
   EXPECT_TRUE(is_physically_valid(m));
   // Nothing inside: no volume.
   EXPECT_EQ(grid_mass_properties([](const Eigen::Vector3d&) { return false; }, box, kDensity).volume, 0.0);
+}
+
+// A flat or needle-thin box (a fuzzed near-planar mesh) gets 8 cells along its short axes and
+// the rest of the budget along the others: never millions of cells (the 60 ms integral of a
+// capsule became minutes under ASan when a 1 µm-thick box asked for 16,000² × 8 cells).
+TEST(MassProperties, GridCellCountsStayWithinTheBudgetForFlatAndThinBoxes) {
+  const int target = 32768;
+  const auto total = [](const std::array<int, 3>& n) { return static_cast<double>(n[0]) * n[1] * n[2]; };
+  for (const Eigen::Vector3d& extent :
+       {Eigen::Vector3d(0.02, 0.02, 0.02), Eigen::Vector3d(0.02, 0.03, 1e-6), Eigen::Vector3d(1.0, 1e-7, 1e-6),
+        Eigen::Vector3d(1e-9, 1e-9, 1e-9), Eigen::Vector3d(5.0, 0.01, 0.2)}) {
+    SCOPED_TRACE(extent.transpose());
+    const std::array<int, 3> n = grid_cell_counts(extent, target);
+    for (int a : n) EXPECT_GE(a, 8);
+    EXPECT_LE(total(n), 1.1 * target);
+    EXPECT_GE(total(n), 0.9 * target);
+  }
+  // A cube gets cubic cells: the same count on each axis, 32 for 32³.
+  EXPECT_EQ(grid_cell_counts(Eigen::Vector3d::Constant(0.3), target), (std::array<int, 3>{32, 32, 32}));
+  // A flat box: 8 across its thickness, equal counts along its two equal long sides.
+  const std::array<int, 3> flat = grid_cell_counts(Eigen::Vector3d(0.02, 0.02, 1e-6), target);
+  EXPECT_EQ(flat[2], 8);
+  EXPECT_EQ(flat[0], flat[1]);
+  EXPECT_EQ(flat[0], 64);
 }
 
 TEST(MassProperties, SolidOrientedBoxMatchesTheAnalyticValues) {
