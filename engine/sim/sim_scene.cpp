@@ -1,7 +1,9 @@
 #include "sim/sim_scene.hpp"
 
 #include <array>
+#include <cstdio>
 #include <cstring>
+#include <mutex>
 #include <utility>
 
 #include "common/error.hpp"
@@ -12,8 +14,21 @@
 namespace frogger {
 namespace {
 
+// MuJoCo's default warning handler appends to MUJOCO_LOG.TXT in the process's working directory
+// (a server must not write files where it happens to run) and prints to stdout. Warnings go to
+// stderr instead, once per process; MuJoCo still counts each kind per mjData (mjData::warning).
+void route_mujoco_warnings_to_stderr() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mju_user_warning = [](const char* message) {
+      std::fprintf(stderr, "MuJoCo warning: %s\n", message != nullptr ? message : "");
+    };
+  });
+}
+
 // The model is compiled from memory through MuJoCo's virtual file system.
 mjModel* compile_mjcf(const std::string& mjcf) {
+  route_mujoco_warnings_to_stderr();
   auto vfs = std::make_unique<mjVFS>();  // ~2 MB: keep it off the stack
   mj_defaultVFS(vfs.get());
   const char* kName = "frogger_scene.xml";

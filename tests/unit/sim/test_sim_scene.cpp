@@ -3,11 +3,13 @@
 // agree to 1e-6 m — the check of joint ordering, axes, frames and frozen arm joints. Also the
 // object body and the scene's error messages.
 
+#include <filesystem>
 #include <random>
 #include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "common/error.hpp"
 #include "object/object_model.hpp"
@@ -127,6 +129,22 @@ TEST(SimScene, ObjectHasItsMassAt150KgPerCubicMetre) {
   EXPECT_NEAR(scene.model().body_inertia[3 * scene.object_body()], 0.4 * 150.0 * volume * 0.04 * 0.04, 1e-9);
   MjDataPtr data = scene.make_data();
   EXPECT_LT((scene.object_pose(*data).translation() - Eigen::Vector3d(0.3, 0.0, 0.04)).norm(), 1e-12);
+}
+
+// A MuJoCo warning (here raised directly) goes to stderr: nothing is written into the working
+// directory, where MuJoCo's default handler would append to MUJOCO_LOG.TXT.
+TEST(SimScene, MujocoWarningsWriteNoFileIntoTheWorkingDirectory) {
+  const std::filesystem::path before = std::filesystem::current_path();
+  const std::filesystem::path directory =
+      std::filesystem::temp_directory_path() / ("frogger_mujoco_log_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(directory);
+  std::filesystem::current_path(directory);
+  const SimScene scene(sphere_spec(load_builtin_robot("allegro_rh")));
+  mju_warning("frogger test warning");
+  const bool log_written = std::filesystem::exists(directory / "MUJOCO_LOG.TXT");
+  std::filesystem::current_path(before);
+  std::filesystem::remove_all(directory);
+  EXPECT_FALSE(log_written);
 }
 
 TEST(SimScene, BadInputNamesTheField) {
