@@ -122,6 +122,15 @@ bool is_unread(const v1::RefineStreamRequest& message) {
 }
 
 grpc::Status resource_exhausted(std::size_t wanted, const WorkerPool& pool) {
+  if (wanted > pool.queue_limit()) {
+    // Can never fit, however long the client waits: no RetryInfo, so that clients split the
+    // batch instead of retrying it.
+    return frogger::server::resource_exhausted(
+        std::to_string(wanted) + " candidates can never fit the work queue (at most " +
+            std::to_string(pool.queue_limit()) + " queued): send at most " +
+            std::to_string(pool.queue_limit()) + " per request",
+        false);
+  }
   return {grpc::StatusCode::RESOURCE_EXHAUSTED,
           "the work queue is full: " + std::to_string(wanted) + " candidate(s) do not fit (" +
               std::to_string(pool.queued()) + " of " + std::to_string(pool.queue_limit()) +

@@ -419,19 +419,29 @@ TEST(ServerErrorDetails, UnparseableRequestIsInvalidArgumentNotInternal) {
 TEST(ServerErrorDetails, ResourceExhaustedCarriesRetryInfo) {
   ServerConfig config = test_config(1);
   config.queue_limit = 2;
-  TestServer t(config, std::make_shared<EchoSolver>());
+  auto solver = std::make_shared<EchoSolver>(300ms);
+  TestServer t(config, solver);
   const std::string robot = t.register_allegro();
   const std::string object = t.register_sphere(0.05);
-  v1::RefineRequest request;
-  request.set_robot_id(robot);
-  request.set_object_id(object);
-  for (int i = 0; i < 3; ++i) {  // never fits a queue of 2
-    auto* q = request.add_candidates()->mutable_q();
-    for (int k = 0; k < 22; ++k) q->add_values(0.0);
-  }
-  v1::RefineResponse response;
-  grpc::ClientContext context;
-  const grpc::Status status = t.stub->Refine(&context, request, &response);
+  auto request_of = [&](int count) {
+    v1::RefineRequest request;
+    request.set_robot_id(robot);
+    request.set_object_id(object);
+    for (int i = 0; i < count; ++i) {
+      auto* q = request.add_candidates()->mutable_q();
+      for (int k = 0; k < 22; ++k) q->add_values(0.0);
+    }
+    return request;
+  };
+  auto refine = [&](int count) {
+    v1::RefineResponse response;
+    grpc::ClientContext context;
+    return t.stub->Refine(&context, request_of(count), &response);
+  };
+  // Full for now: the worker holds one of two candidates, one is queued, two more do not fit.
+  auto first = std::async(std::launch::async, refine, 2);
+  while (solver->calls == 0) std::this_thread::sleep_for(5ms);
+  const grpc::Status status = refine(2);
   ASSERT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
   EXPECT_NE(status.error_message().find("the work queue is full"), std::string::npos);
   const google::rpc::Status details = decoded_details(status);
@@ -444,6 +454,15 @@ TEST(ServerErrorDetails, ResourceExhaustedCarriesRetryInfo) {
   ASSERT_TRUE(error.retry_delay().has_value());
   EXPECT_EQ(*error.retry_delay(), kRetryDelay);
   EXPECT_TRUE(error.field_violations().empty());
+
+  // Never fits a queue of 2: no RetryInfo (a client splits such a batch instead of retrying).
+  const grpc::Status never = refine(3);
+  ASSERT_EQ(never.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_NE(never.error_message().find("3 candidates can never fit the work queue (at most 2"),
+            std::string::npos)
+      << never.error_message();
+  EXPECT_FALSE(ClientError("Refine", never).retry_delay().has_value());
+  EXPECT_TRUE(first.get().ok());
 }
 
 // -- a client that goes away ------------------------------------------------------------------
