@@ -29,11 +29,12 @@ RUN cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release \
     && mkdir -p /out/usr/local/share/frogger \
     && cp -r assets /out/usr/local/share/frogger/assets \
     && cp -r proto /out/usr/local/share/frogger/proto \
+    && cp -r client/python /tmp/python-client \
+    && FROGGER_PROTO_DIR=/src/proto python3 -m pip wheel --no-build-isolation --no-deps --no-index \
+        -w /tmp/wheels /tmp/python-client \
     && mkdir -p /out-python/opt/frogger/python \
-    && protoc --proto_path=proto --python_out=/out-python/opt/frogger/python \
-        --grpc_python_out=/out-python/opt/frogger/python \
-        --plugin=protoc-gen-grpc_python=/usr/bin/grpc_python_plugin proto/frogger/v1/frogger.proto \
-    && cp -r client/python/frogger_client client/python/examples /out-python/opt/frogger/python/
+    && python3 -m zipfile -e /tmp/wheels/frogger_client-*.whl /out-python/opt/frogger/python \
+    && cp -r client/python/examples /out-python/opt/frogger/python/
 
 # ---------------------------------------------------------------------------------------------
 FROM debian:bookworm-slim AS runtime
@@ -88,7 +89,8 @@ CMD ["--address", "0.0.0.0:50051", "--metrics-address", "0.0.0.0:9464"]
 
 # ---------------------------------------------------------------------------------------------
 # The example learning pipeline (client/python) as a client container: `docker build --target
-# pipeline`, or the compose file's `pipeline` profile.
+# pipeline`, or the compose file's `pipeline` profile. The frogger_client wheel (pure Python, its
+# stubs generated in the build stage) is unpacked into /opt/frogger/python.
 FROM debian:bookworm-slim AS pipeline
 
 RUN apt-get update \

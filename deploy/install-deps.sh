@@ -15,6 +15,7 @@ packages=(
   clang-14 libclang-rt-14-dev
   libmujoco-dev libosmesa6-dev libegl-dev libpng-dev xvfb python3-matplotlib
   python3 python3-numpy python3-grpcio python3-protobuf
+  python3-pip python3-setuptools python3-wheel python3-venv python3-tqdm python3-scipy
   docker-compose
 )
 

@@ -10,6 +10,10 @@ jobs=$(nproc)
 echo "== optimized build (RelWithDebInfo, -Werror)"
 cmake -S . -B build/test -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFROGGER_WERROR=ON
 cmake --build build/test -j "$jobs"
+# Among the tests: python_client_wheel builds the frogger_client wheel (stubs generated from
+# proto/), installs it into a fresh venv (--system-site-packages, pip --no-build-isolation
+# --no-deps) under build/test, and the python_* tests then run in that venv, outside the source
+# tree, against frogger-server processes they start on 127.0.0.1 (tests/unit/python).
 ctest --test-dir build/test --output-on-failure -j "$jobs" | tee build/test/ctest-output.txt
 # Fails on any skip without a documented reason (tests/check_skips.py).
 python3 tests/check_skips.py build/test/ctest-output.txt build/test/Testing/Temporary/LastTest.log

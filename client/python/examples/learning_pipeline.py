@@ -1,4 +1,4 @@
-#!/usr/bin/python3
+#!/usr/bin/env python3
 """A learning pipeline's loop against a frogger server.
 
 A stand-in for a learned grasp sampler (on a GPU, in a real pipeline) produces batches of noisy
@@ -6,8 +6,9 @@ candidate grasps; they are streamed to the server with a bounded number in fligh
 grasps are collected as they come back, the feasible ones are kept, and the loop reports
 throughput and acceptance rate.
 
-    PYTHONPATH=build/client/python/generated:client/python \\
-        /usr/bin/python3 client/python/examples/learning_pipeline.py --target 127.0.0.1:50051
+    venv/bin/python client/python/examples/learning_pipeline.py --target 127.0.0.1:50051
+
+(venv: a virtual environment with frogger_client installed, see client/python/README.md.)
 
 The stand-in places the palm facing the object from a random direction at a random roll, then
 adds Gaussian noise to the base pose and the joints (what a learned sampler's output looks like

@@ -9,18 +9,24 @@
         results = client.refine(robot, cup, np.tile(robot.nominal_q, (8, 1)))
         good = results.q[results.feasible]
 
-Errors are FroggerError(code, details) carrying the gRPC status, and the server's structured
-details: field_violations (google.rpc.BadRequest) and retry_delay (google.rpc.RetryInfo).
+AsyncClient has the same methods as coroutines (grpc.aio). Errors are FroggerError(code, details)
+carrying the gRPC status and the server's structured details: field_violations
+(google.rpc.BadRequest) and retry_delay (google.rpc.RetryInfo); a batch that stops early raises
+BatchError, whose ``partial`` keeps the candidates that were answered.
 """
 
+from ._batching import AUTO
 from ._proto import pb
-from .channel import make_channel, service_config, target_string
-from .client import Client
-from .errors import FieldViolation, FroggerError
+from ._version import __version__
+from .aio import AsyncClient
+from .channel import make_aio_channel, make_channel, service_config, target_string
+from .client import DEFAULT_CHUNK_SIZE, Client
+from .errors import BatchError, FieldViolation, FroggerError
 from .models import GraspObject, Robot
 from .results import VIOLATION_NAMES, RefineResults, StreamedGrasp
 from .streaming import RefineStream
 
-__all__ = ["Client", "FieldViolation", "FroggerError", "GraspObject", "RefineResults", "RefineStream", "Robot",
-           "StreamedGrasp", "VIOLATION_NAMES", "make_channel", "pb", "service_config",
-           "target_string"]
+__all__ = ["AUTO", "AsyncClient", "BatchError", "Client", "DEFAULT_CHUNK_SIZE", "FieldViolation",
+           "FroggerError", "GraspObject", "RefineResults", "RefineStream", "Robot",
+           "StreamedGrasp", "VIOLATION_NAMES", "__version__", "make_aio_channel", "make_channel",
+           "pb", "service_config", "target_string"]

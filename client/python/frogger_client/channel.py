@@ -15,6 +15,7 @@ import json
 from typing import Optional, Sequence, Union
 
 import grpc
+import grpc.aio  # noqa: F401  (the asyncio API, make_aio_channel)
 
 Target = Union[str, Sequence[str]]
 
@@ -92,3 +93,20 @@ def make_channel(target: Target, *, root_certificates: Optional[bytes] = None,
         credentials = grpc.ssl_channel_credentials(root_certificates=root_certificates)
         return grpc.secure_channel(address, credentials, options=options)
     return grpc.insecure_channel(address, options=options)
+
+
+def make_aio_channel(target: Target, *, root_certificates: Optional[bytes] = None,
+                     max_message_mb: int = 64, max_attempts: int = 5) -> "grpc.aio.Channel":
+    """The asyncio (grpc.aio) twin of make_channel; create it inside a running event loop."""
+    max_bytes = max_message_mb * 1024 * 1024
+    options = [
+        ("grpc.service_config", service_config(max_attempts)),
+        ("grpc.enable_retries", 1),
+        ("grpc.max_send_message_length", max_bytes),
+        ("grpc.max_receive_message_length", max_bytes),
+    ]
+    address = target_string(target)
+    if root_certificates is not None:
+        credentials = grpc.ssl_channel_credentials(root_certificates=root_certificates)
+        return grpc.aio.secure_channel(address, credentials, options=options)
+    return grpc.aio.insecure_channel(address, options=options)

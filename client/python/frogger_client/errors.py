@@ -129,3 +129,26 @@ class FroggerError(Exception):
             if key == STATUS_DETAILS_KEY and isinstance(value, bytes):
                 violations, retry_delay = parse_status_details(value)
         return cls(code or grpc.StatusCode.UNKNOWN, details or str(error), violations, retry_delay)
+
+
+class BatchError(FroggerError):
+    """A batch call that stopped before every candidate was answered.
+
+    Attributes (besides FroggerError's):
+        partial: a RefineResults of the candidates that were answered (``partial.indices`` says
+            which), never lost because another chunk failed.
+        missing: the indices in the batch of the candidates without a result.
+    """
+
+    def __init__(self, error: FroggerError, partial, missing):
+        super().__init__(error.code, error.details, error.field_violations, error.retry_delay)
+        self.partial = partial
+        self.missing = list(missing)
+
+
+def unreachable(error: "FroggerError", target: str) -> "FroggerError":
+    """UNAVAILABLE rephrased to name the target that could not be reached."""
+    if error.code != grpc.StatusCode.UNAVAILABLE or "frogger server" in error.details:
+        return error
+    return FroggerError(error.code, f"no frogger server reachable at {target} ({error.details})",
+                        error.field_violations, error.retry_delay)

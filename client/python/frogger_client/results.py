@@ -1,9 +1,11 @@
 """Refinement results as numpy arrays (one row per candidate) and as single streamed grasps."""
 
+import json
 from dataclasses import dataclass, field
-from typing import Dict, List, Optional, Sequence
+from typing import Any, Dict, List, Optional, Sequence
 
 import numpy as np
+from google.protobuf import json_format
 
 from ._proto import pb
 from .errors import FroggerError, status_code_from_number
@@ -34,6 +36,14 @@ class RefineResults:
         wall_time: client-side wall-clock time of the whole call (s).
         rpcs: RPCs the call needed, retries included.
         messages: the GraspResult messages themselves.
+        indices: (N,) position of each row's candidate in the call's batch (0..N-1 for a whole
+            batch; for the partial results of a failed call, which candidates were answered;
+            for generate, the trial index).
+        errors: per row, the FroggerError of a candidate that failed on the server while it was
+            worked on (GraspResult.error; its row holds NaN and feasible False), else None.
+        solves, trial_time: (N,) per generated grasp (generate only, else None).
+        robot_id, object_id, options, coordinate_names, object_pose: what the call was made
+            with (to_json).
     """
 
     q: np.ndarray
@@ -55,6 +65,15 @@ class RefineResults:
     wall_time: float = 0.0
     rpcs: int = 0
     messages: List["pb.GraspResult"] = field(default_factory=list, repr=False)
+    indices: Optional[np.ndarray] = None
+    errors: List[Optional[FroggerError]] = field(default_factory=list, repr=False)
+    solves: Optional[np.ndarray] = None
+    trial_time: Optional[np.ndarray] = None
+    robot_id: str = ""
+    object_id: str = ""
+    options: Optional["pb.RefineOptions"] = field(default=None, repr=False)
+    coordinate_names: Sequence[str] = ()
+    object_pose: Optional["pb.Pose"] = field(default=None, repr=False)
 
     def __len__(self) -> int:
         return len(self.messages)
@@ -64,54 +83,146 @@ class RefineResults:
         """Fraction of feasible results (0 for an empty batch)."""
         return float(self.feasible.mean()) if len(self) else 0.0
 
+    @property
+    def failed(self) -> np.ndarray:
+        """(N,) bool: the candidate failed on the server (see errors)."""
+        return np.array([e is not None for e in self.errors], dtype=bool)
+
+    def best(self, k: int = 1) -> np.ndarray:
+        """Row numbers of the k feasible results with the highest m·l*, best first."""
+        feasible = np.flatnonzero(self.feasible)
+        order = np.argsort(-self.normalized_min_weight[feasible], kind="stable")
+        return feasible[order[:k]]
+
+    def to_json(self, object_spec: Optional[str] = None, *, scale: float = 1.0,
+                indent: Optional[int] = 2) -> str:
+        """The results as a grasp file of the CLI: `frogger evaluate / simulate / render FILE`
+        read it like one written by `frogger refine --json` ("trials": q in the canonical form,
+        R_ref = I; X_WO; contacts), each record also carrying the whole GraspResult ("result").
+
+        object_spec: the CLI's --object for the file (a built-in name, a primitive spec such as
+        "box:0.1,0.06,0.2", or a mesh path, with ``scale``). Default: the object id when it is a
+        built-in name; a registered object (sha256 id) needs it. Rows that failed on the server
+        are left out.
+        """
+        if object_spec is None:
+            if not self.object_id or self.object_id.startswith("sha256:"):
+                raise ValueError("to_json: object_spec is required for a registered object "
+                                 "(the CLI's --object: a built-in name, primitive spec or mesh)")
+            object_spec = self.object_id
+        options = self.options if self.options is not None else pb.RefineOptions()
+        origin = options.torque_reference == pb.TORQUE_REFERENCE_OBJECT_ORIGIN
+        pose = self.object_pose if self.object_pose is not None else pb.Pose()
+        position = [pose.position.x, pose.position.y, pose.position.z]
+        quaternion = list(_quaternion(pose))
+        indices = self.indices if self.indices is not None else range(len(self.messages))
+        errors = self.errors or [None] * len(self.messages)
+        trials = []
+        for index, message, error in zip(indices, self.messages, errors):
+            if error is not None:
+                continue
+            trials.append({
+                "trial": int(index),
+                "q": list(message.q),
+                "R_ref": [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+                "feasible": message.feasible,
+                "l_norm": message.normalized_min_weight,
+                "eps": message.epsilon,
+                "contacts": [{"fingertip": c.fingertip, "p_O": [c.p_OC.x, c.p_OC.y, c.p_OC.z],
+                              "n_O": [c.n_O.x, c.n_O.y, c.n_O.z]} for c in message.contacts],
+                "result": json_format.MessageToDict(message, preserving_proto_field_name=True,
+                                                    including_default_value_fields=True),
+            })
+        document: Dict[str, Any] = {
+            "mode": "python",
+            "robot": self.robot_id,
+            "object": self.object_id,
+            "object_spec": object_spec,
+            "method": "wu" if options.method == pb.METHOD_WU else "frogger",
+            "seed": options.seed,
+            "options": {"scale": float(scale), "edge_margin": options.edge_margin,
+                        "torque_reference": "origin" if origin else "com"},
+            "X_WO": {"p_WO": position, "q_WO_wxyz": quaternion},
+            "coordinate_names": list(self.coordinate_names),
+            "trials": trials,
+        }
+        return json.dumps(document, indent=indent)
+
+    def save_json(self, path: str, object_spec: Optional[str] = None, **kwargs) -> None:
+        """Writes to_json(object_spec, **kwargs) to ``path``."""
+        with open(path, "w", encoding="utf-8") as file:
+            file.write(self.to_json(object_spec, **kwargs))
+
+
+def candidate_error(message: "pb.GraspResult") -> Optional[FroggerError]:
+    """The in-band error of a GraspResult (a candidate that failed on the server), else None."""
+    if not message.HasField("error"):
+        return None
+    return FroggerError(status_code_from_number(message.error.code),
+                        f"candidate {message.candidate_index}: {message.error.message}")
+
 
 def results_from_messages(messages: Sequence["pb.GraspResult"], wall_time: float = 0.0,
-                          rpcs: int = 0) -> RefineResults:
+                          rpcs: int = 0, *, nq: Optional[int] = None,
+                          fingertips: Optional[int] = None,
+                          indices: Optional[Sequence[int]] = None, **context) -> RefineResults:
     """Stacks GraspResult messages (already in candidate order) into arrays.
 
-    Raises FroggerError when a candidate failed on the server (GraspResult.error: its fault is
-    isolated to it, the other results are real) rather than stacking an empty row."""
-    for message in messages:
-        if message.HasField("error"):
-            raise FroggerError(status_code_from_number(message.error.code), message.error.message)
+    A candidate that failed on the server (GraspResult.error: its fault is isolated to it) keeps
+    its row, filled with NaN and feasible False, and its error in ``errors``. ``nq`` and
+    ``fingertips`` size the rows when no answered result says (default: the first answer's).
+    ``context``: robot_id, object_id, options, coordinate_names, solves, trial_time."""
     n = len(messages)
-    nq = len(messages[0].q) if n else 0
-    fingertips = len(messages[0].contacts) if n else 0
-    for i, message in enumerate(messages):
-        if len(message.q) != nq or len(message.contacts) != fingertips:
+    errors = [candidate_error(m) for m in messages]
+    answered = [m for m, e in zip(messages, errors) if e is None]
+    if nq is None:
+        nq = len(answered[0].q) if answered else 0
+    if fingertips is None:
+        fingertips = len(answered[0].contacts) if answered else 0
+    for i, (message, error) in enumerate(zip(messages, errors)):
+        if error is None and (len(message.q) != nq or len(message.contacts) != fingertips):
             raise ValueError(f"result {i}: {len(message.q)} coordinates and "
                              f"{len(message.contacts)} contacts, expected {nq} and {fingertips}")
+    nan = float("nan")
 
-    def vector(get, dtype=np.float64) -> np.ndarray:
-        return np.fromiter((get(m) for m in messages), dtype=dtype, count=n)
+    def vector(get, dtype=np.float64, missing=nan) -> np.ndarray:
+        return np.fromiter((get(m) if e is None else missing for m, e in zip(messages, errors)),
+                           dtype=dtype, count=n)
 
     def contact_array(get) -> np.ndarray:
-        values = [[get(c) for c in m.contacts] for m in messages]
+        values = [[get(c) for c in m.contacts] if e is None else [(nan,) * 3] * fingertips
+                  for m, e in zip(messages, errors)]
         return np.asarray(values, dtype=np.float64).reshape(n, fingertips, 3)
 
-    base = [m.base_pose for m in messages]
+    def rows(get, width: int) -> np.ndarray:
+        return np.asarray([get(m) if e is None else [nan] * width
+                           for m, e in zip(messages, errors)], dtype=np.float64).reshape(n, width)
+
     return RefineResults(
-        q=np.asarray([list(m.q) for m in messages], dtype=np.float64).reshape(n, nq),
-        feasible=vector(lambda m: m.feasible, bool),
+        q=rows(lambda m: list(m.q), nq),
+        feasible=vector(lambda m: m.feasible, bool, False),
         normalized_min_weight=vector(lambda m: m.normalized_min_weight),
         epsilon=vector(lambda m: m.epsilon),
         violations={name: vector(lambda m, name=name: getattr(m.violations, name))
                     for name in VIOLATION_NAMES},
-        p_WB=np.asarray([[p.position.x, p.position.y, p.position.z] for p in base],
-                        dtype=np.float64).reshape(n, 3),
-        quat_WB=np.asarray([_quaternion(p) for p in base], dtype=np.float64).reshape(n, 4),
+        p_WB=rows(lambda m: [m.base_pose.position.x, m.base_pose.position.y,
+                             m.base_pose.position.z], 3),
+        quat_WB=rows(lambda m: _quaternion(m.base_pose), 4),
         p_OC=contact_array(lambda c: (c.p_OC.x, c.p_OC.y, c.p_OC.z)),
         n_O=contact_array(lambda c: (c.n_O.x, c.n_O.y, c.n_O.z)),
-        nlopt_status=vector(lambda m: m.nlopt_status, np.int32),
-        iterations=vector(lambda m: m.iterations, np.int64),
-        function_evaluations=vector(lambda m: m.function_evaluations, np.int64),
+        nlopt_status=vector(lambda m: m.nlopt_status, np.int32, 0),
+        iterations=vector(lambda m: m.iterations, np.int64, 0),
+        function_evaluations=vector(lambda m: m.function_evaluations, np.int64, 0),
         solve_time=vector(lambda m: m.solve_time),
-        shaky_pickup_success=vector(lambda m: m.simulation.shaky_pickup_success, bool),
-        gravity_success=vector(lambda m: m.simulation.gravity_success, bool),
-        simulated=vector(lambda m: m.HasField("simulation"), bool),
+        shaky_pickup_success=vector(lambda m: m.simulation.shaky_pickup_success, bool, False),
+        gravity_success=vector(lambda m: m.simulation.gravity_success, bool, False),
+        simulated=vector(lambda m: m.HasField("simulation"), bool, False),
         wall_time=wall_time,
         rpcs=rpcs,
         messages=list(messages),
+        indices=np.asarray(range(n) if indices is None else indices, dtype=np.int64),
+        errors=errors,
+        **context,
     )
 
 
@@ -147,6 +258,9 @@ class StreamedGrasp:
 
     @classmethod
     def from_result(cls, index: int, result: "pb.GraspResult") -> "StreamedGrasp":
+        error = candidate_error(result)
+        if error is not None:
+            return cls(index=index, error=error, message=result)
         return cls(index=index, q=np.asarray(result.q, dtype=np.float64),
                    feasible=result.feasible,
                    normalized_min_weight=result.normalized_min_weight,

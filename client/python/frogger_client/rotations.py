@@ -43,3 +43,18 @@ def rotation_vector_from_matrix(R) -> np.ndarray:
     if axial @ axis < 0.0:
         axis = -axis
     return theta * axis
+
+
+def rotation_vectors(rotations) -> np.ndarray:
+    """Rotation vectors ω (3,) or (B, 3) of a scipy.spatial.transform.Rotation (one or a batch,
+    through its as_rotvec) or of rotation matrices (3, 3) / (B, 3, 3): what a sampler that
+    works with scipy or matrices writes into q[3:6] of a floating base."""
+    if hasattr(rotations, "as_rotvec"):  # scipy.spatial.transform.Rotation, without importing scipy
+        return np.asarray(rotations.as_rotvec(), dtype=np.float64)
+    matrices = np.asarray(rotations, dtype=np.float64)
+    if matrices.shape == (3, 3):
+        return rotation_vector_from_matrix(matrices)
+    if matrices.ndim != 3 or matrices.shape[1:] != (3, 3):
+        raise ValueError(f"rotations: expected a scipy Rotation or matrices of shape (3, 3) or "
+                         f"(B, 3, 3), got shape {matrices.shape}")
+    return np.stack([rotation_vector_from_matrix(R) for R in matrices])

@@ -7,14 +7,14 @@ producer (a generator) run lazily, only as far ahead as the window allows.
 
 import itertools
 import threading
-from typing import Callable, Iterable, Iterator, List, Optional
+from typing import Callable, Iterator, List, Optional
 
 import grpc
 import numpy as np
 
 from ._proto import pb
 from .errors import FroggerError, status_code_from_number
-from .results import StreamedGrasp
+from .results import RefineResults, StreamedGrasp, results_from_messages
 
 
 class _Window:
@@ -46,18 +46,6 @@ class _Window:
             self._condition.notify_all()
 
 
-def candidate_rows(candidates: Iterable) -> Iterator[np.ndarray]:
-    """Flattens an iterable of (nq,) rows and/or (B, nq) batches into (nq,) float64 rows."""
-    for item in candidates:
-        array = np.asarray(item, dtype=np.float64)
-        if array.ndim == 1:
-            array = array[np.newaxis, :]
-        if array.ndim != 2:
-            raise ValueError(f"candidates: expected rows of shape (nq,) or batches (B, nq), "
-                             f"got shape {array.shape}")
-        yield from array
-
-
 class RefineStream:
     """Iterator over the answers of one RefineStream call (see Client.refine_stream).
 
@@ -69,15 +57,20 @@ class RefineStream:
     from the producer are sent again first, so indices stay those of the producer's order.
     """
 
-    def __init__(self, start_call: Callable, setup: "pb.RefineSetup", candidates: Iterable,
-                 in_flight: int, reregister: Optional[Callable[[], bool]] = None):
+    def __init__(self, start_call: Callable, setup: "pb.RefineSetup", rows: Iterator[np.ndarray],
+                 in_flight: int, reregister: Optional[Callable[[], bool]] = None,
+                 progress=None, robot=None,
+                 wrap_error: Callable[[grpc.RpcError], FroggerError] = FroggerError.from_rpc_error):
         if in_flight < 1:
             raise ValueError(f"in_flight {in_flight}: must be at least 1")
         self._start_call = start_call
         self._setup = setup
         self._in_flight = in_flight
-        self._rows = candidate_rows(candidates)
+        self._rows = rows
         self._reregister = reregister
+        self._progress = progress
+        self._robot = robot
+        self._wrap_error = wrap_error
         self._lock = threading.Lock()  # counters, shared with the answer loop
         self._pull_lock = threading.Lock()  # taking rows from the producer vs. a restart
         self._taken: List[np.ndarray] = []  # rows sent on the current call, for a restart
@@ -138,16 +131,20 @@ class RefineStream:
                         self._window.release()
                         if response.HasField("error"):
                             error = FroggerError(status_code_from_number(response.error.code),
-                                                 response.error.message)
-                            yield StreamedGrasp(index=response.candidate_index, error=error)
+                                                 f"candidates[{response.candidate_index}]: "
+                                                 f"{response.error.message}")
+                            grasp = StreamedGrasp(index=response.candidate_index, error=error)
                         else:
-                            yield StreamedGrasp.from_result(response.candidate_index,
-                                                            response.result)
+                            grasp = StreamedGrasp.from_result(response.candidate_index,
+                                                              response.result)
+                        if self._progress is not None:
+                            self._progress(grasp)
+                        yield grasp
                     break
                 except grpc.RpcError as rpc_error:
                     if self._producer_error is not None:
                         raise self._producer_error from None
-                    error = FroggerError.from_rpc_error(rpc_error)
+                    error = self._wrap_error(rpc_error)
                     if (error.code == grpc.StatusCode.NOT_FOUND and self.received == 0
                             and restarts == 0 and self._reregister is not None
                             and self._reregister()):
@@ -158,6 +155,8 @@ class RefineStream:
         finally:
             self._window.close()
             self._call.cancel()  # no-op after a normal end; frees the call when abandoned
+            if self._progress is not None:
+                self._progress.close()
         if self._producer_error is not None:
             raise self._producer_error
         if self.received != self.sent:
@@ -176,6 +175,29 @@ class RefineStream:
 
     def __exit__(self, *exc_info) -> None:
         self.cancel()
+
+    def collect(self) -> RefineResults:
+        """Consumes the rest of the stream into RefineResults ordered by candidate index (rows
+        of in-band errors hold NaN, their errors in ``errors``)."""
+        grasps = sorted(self, key=lambda g: g.index)
+        messages = []
+        for grasp in grasps:
+            if grasp.message is not None:
+                messages.append(grasp.message)
+            else:  # an in-band CandidateError: a GraspResult that carries it
+                code = grasp.error.code.value[0] if grasp.error else 2
+                messages.append(pb.GraspResult(candidate_index=grasp.index, error=pb.CandidateError(
+                    code=code, message=grasp.error.details if grasp.error else "")))
+        robot = self._robot
+        context = {}
+        if robot is not None:
+            context = dict(nq=robot.nq, fingertips=len(robot.fingertips),
+                           coordinate_names=robot.coordinate_names)
+        return results_from_messages(messages, 0.0, 1, indices=[g.index for g in grasps],
+                                     robot_id=self._setup.robot_id,
+                                     object_id=self._setup.object_id,
+                                     options=self._setup.options,
+                                     object_pose=self._setup.object_pose, **context)
 
     def cancel(self) -> None:
         """Ends the call early; candidates not yet answered get no answer."""

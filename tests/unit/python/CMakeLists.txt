@@ -17,16 +17,33 @@ if(NOT TARGET frogger_python_stubs OR NOT TARGET frogger-server)
   message(STATUS "tests/unit/python: skipped (no Python stubs or no frogger-server target)")
   return()
 endif()
-execute_process(COMMAND ${FROGGER_PYTHON3} -c "import grpc, google.protobuf, numpy"
+execute_process(COMMAND ${FROGGER_PYTHON3} -c
+                  "import grpc, google.protobuf, numpy, importlib.util as u, sys; sys.exit(any(u.find_spec(m) is None for m in ('pip', 'setuptools', 'wheel', 'venv')))"
                 RESULT_VARIABLE frogger_python_modules_missing OUTPUT_QUIET ERROR_QUIET)
 if(frogger_python_modules_missing)
-  message(STATUS "tests/unit/python: skipped (${FROGGER_PYTHON3} lacks grpc, protobuf or numpy:"
-                 " apt-get install python3-grpcio python3-protobuf python3-numpy)")
+  message(STATUS "tests/unit/python: skipped (${FROGGER_PYTHON3} lacks grpc, protobuf, numpy, pip,"
+                 " setuptools or venv: apt-get install python3-grpcio python3-protobuf"
+                 " python3-numpy python3-pip python3-setuptools python3-wheel python3-venv)")
   return()
 endif()
 
+# The tests run where a newcomer would: the frogger_client wheel built from client/python
+# (stubs generated from proto/ at package build time), installed with pip into a fresh venv with
+# --system-site-packages, imported from outside the source tree (make_venv.sh, the fixture).
+set(frogger_python_work ${CMAKE_CURRENT_BINARY_DIR}/wheel)
+set(frogger_python_venv_python ${frogger_python_work}/venv/bin/python)
+add_test(NAME python_client_wheel
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/make_venv.sh ${PROJECT_SOURCE_DIR} ${frogger_python_work}
+                 ${FROGGER_PYTHON3})
+set_tests_properties(python_client_wheel PROPERTIES
+  FIXTURES_SETUP frogger_python_venv LABELS "python;integration" TIMEOUT 300
+  RESOURCE_LOCK frogger_python_wheel)
+
 set(frogger_python_env
-  "PYTHONPATH=${frogger_python_stubs_dir}:${PROJECT_SOURCE_DIR}/client/python:${CMAKE_CURRENT_SOURCE_DIR}"
+  "PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR}"
+  "FROGGER_PYTHON_EXAMPLES=${PROJECT_SOURCE_DIR}/client/python/examples"
+  "FROGGER_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  "FROGGER_PYTHON_VENV=${frogger_python_work}/venv"
   "FROGGER_SERVER=$<TARGET_FILE:frogger-server>"
   "FROGGER_ASSETS_DIR=${FROGGER_ASSETS_DIR}"
   "PYTHONDONTWRITEBYTECODE=1")
@@ -42,21 +59,23 @@ endif()
 # frogger_add_python_test(<name> <script> [LABELS ...] [FIXTURES ...])
 function(frogger_add_python_test name script)
   cmake_parse_arguments(ARG "" "" "LABELS;FIXTURES;ENV" ${ARGN})
-  add_test(NAME ${name} COMMAND ${FROGGER_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/${script}
+  # (through cmake -E env: the venv python exists only once the fixture has run)
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -E env ${frogger_python_venv_python}
+                                ${CMAKE_CURRENT_SOURCE_DIR}/${script}
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(${name} PROPERTIES
     ENVIRONMENT "${frogger_python_env};${ARG_ENV}"
     LABELS "python;integration;${ARG_LABELS}"
     SKIP_RETURN_CODE 77
-    TIMEOUT 120)
-  if(ARG_FIXTURES)
-    set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED "${ARG_FIXTURES}")
-  endif()
+    TIMEOUT 120
+    FIXTURES_REQUIRED "frogger_python_venv;${ARG_FIXTURES}")
 endfunction()
 
 frogger_add_python_test(python_client test_client.py)
 frogger_add_python_test(python_client_fake_server test_client_fake_server.py)
 frogger_add_python_test(python_scale_out test_scale_out.py)
+frogger_add_python_test(python_client_adversarial test_client_adversarial.py)
+frogger_add_python_test(python_client_async test_client_async.py)
 
 # The Node.js check installs @grpc/grpc-js and @grpc/proto-loader from the lock file into the
 # build tree (npm ci; the npm cache makes later runs offline), as a fixture of its test.

@@ -15,7 +15,7 @@ from frogger_client.rotations import matrix_from_rotation_vector, rotation_vecto
 from frogger_test_support import ServerProcess, build_has_mujoco, main
 
 ASSETS = os.environ.get("FROGGER_ASSETS_DIR", "")
-EXAMPLES = os.path.join(os.path.dirname(fc.__file__), os.pardir, "examples")
+EXAMPLES = os.environ["FROGGER_PYTHON_EXAMPLES"]  # the source tree's; the package is the venv's
 sys.path.insert(0, EXAMPLES)
 from learning_pipeline import StandInSampler  # noqa: E402  (the example is importable)
 
@@ -65,6 +65,18 @@ class HelperTest(unittest.TestCase):
                 self.assertLess(np.abs(matrix_from_rotation_vector(omega) - R).max(), 1e-12)
                 if angle < np.pi - 1e-6:  # at π, ±axis are both right
                     self.assertLess(np.abs(omega - angle * axis).max(), 1e-9)
+
+    def test_rotation_vectors_of_scipy_rotations_and_matrix_batches(self):
+        from scipy.spatial.transform import Rotation
+        from frogger_client.rotations import rotation_vectors
+        rotations = Rotation.random(5, random_state=2)
+        omegas = rotation_vectors(rotations)
+        self.assertEqual(omegas.shape, (5, 3))
+        for omega, R in zip(omegas, rotations.as_matrix()):
+            np.testing.assert_allclose(matrix_from_rotation_vector(omega), R, atol=1e-12)
+        np.testing.assert_allclose(rotation_vectors(rotations.as_matrix()), omegas, atol=1e-9)
+        with self.assertRaisesRegex(ValueError, r"shape \(2, 2\)"):
+            rotation_vectors(np.eye(2))
 
     def test_rotation_vector_hand_computed(self):
         # A quarter turn about +z takes x to y (right-handed), never to -y.
@@ -177,24 +189,27 @@ class LiveServerTest(unittest.TestCase):
         with self.assertRaises(fc.FroggerError) as caught:
             self.client.robot("no_such_robot")
         self.assertEqual(caught.exception.code, grpc.StatusCode.NOT_FOUND)
-        # A wrong-length candidate is rejected at validation, whether or not Refine is wired.
-        with self.assertRaises(fc.FroggerError) as caught:
+        # A wrong-length candidate is rejected by the client, which knows the robot's nq.
+        with self.assertRaisesRegex(ValueError, r"candidates\[0\]: expected 22 values .*got 21"):
             self.client.refine("allegro_rh", "sphere", np.zeros((2, 21)))
+        with self.assertRaises(fc.FroggerError) as caught:
+            self.client.refine("allegro_rh", "sphere", np.zeros((1, 22)),
+                               options={"friction_coefficient": -1.0})
         self.assertEqual(caught.exception.code, grpc.StatusCode.INVALID_ARGUMENT)
-        self.assertIn("candidates[0].q: expected 22 values", caught.exception.details)
         self.assertIn("INVALID_ARGUMENT", str(caught.exception))
 
     def test_invalid_field_is_surfaced_structurally(self):
         # The server sends google.rpc.BadRequest in grpc-status-details-bin; FroggerError
         # decodes it (message text unchanged).
         with self.assertRaises(fc.FroggerError) as caught:
-            self.client.refine("allegro_rh", "sphere", np.zeros((1, 21)))
+            self.client.refine("allegro_rh", "sphere", np.zeros((1, 22)),
+                               options={"friction_coefficient": 11.0})
         error = caught.exception
         self.assertEqual(error.code, grpc.StatusCode.INVALID_ARGUMENT)
         self.assertEqual(len(error.field_violations), 1)
-        self.assertEqual(error.field_violations[0].field, "candidates[0].q")
-        self.assertEqual(f"candidates[0].q: {error.field_violations[0].description}",
-                         error.details)
+        self.assertEqual(error.field_violations[0].field, "options.friction_coefficient")
+        self.assertIn(f"options.friction_coefficient: {error.field_violations[0].description}",
+                      error.details)
         self.assertIsNone(error.retry_delay)
 
     def test_unknown_object_is_not_found_not_reregistered(self):
@@ -340,14 +355,17 @@ class RefineTest(unittest.TestCase):
         np.testing.assert_array_equal([answers[i].feasible for i in range(12)],
                                       self.batch.feasible)
 
-    def test_stream_answers_a_bad_candidate_in_band(self):
-        rows = [self.candidates[0], self.candidates[1][:-1], self.candidates[2]]
-        answers = {g.index: g for g in self.client.refine_stream(
-            self.robot, self.sphere, rows, in_flight=2, options=FAST)}
-        self.assertEqual(sorted(answers), [0, 1, 2])
-        self.assertEqual(answers[1].error.code, grpc.StatusCode.INVALID_ARGUMENT)
-        self.assertIsNone(answers[0].error)
-        np.testing.assert_array_equal(answers[2].q, self.batch.q[2])
+    def test_stream_checks_rows_with_their_index_in_the_stream(self):
+        # Batches of 2, then a short row: its index counts every row before it.
+        rows = [self.candidates[0:2], self.candidates[2:4], self.candidates[4][:-1]]
+        with self.assertRaisesRegex(ValueError, r"candidates\[4\]: expected 22 values, got 21"):
+            list(self.client.refine_stream(self.robot, self.sphere, rows, in_flight=2,
+                                           options=FAST))
+        bad = self.candidates[:3].copy()
+        bad[2, 5] = np.inf
+        with self.assertRaisesRegex(ValueError, r"candidates\[5\]\[5\]: inf is not finite"):
+            list(self.client.refine_stream(self.robot, self.sphere, [self.candidates[:3], bad],
+                                           options=FAST))
 
     def test_stream_with_bad_setup_raises(self):
         with self.assertRaises(fc.FroggerError) as caught:
@@ -392,6 +410,18 @@ class RefineTest(unittest.TestCase):
         self.assertEqual(completed.returncode, 0, completed.stderr)
         self.assertRegex(completed.stdout, r"refined 8/8 candidates in .* candidates/s")
         self.assertRegex(completed.stdout, r"acceptance rate \d+\.\d %")
+
+    def test_notebook_example_runs(self):
+        import tempfile
+        with tempfile.TemporaryDirectory() as folder:
+            completed = subprocess.run(
+                [sys.executable, os.path.join(EXAMPLES, "notebook.py"), "--target",
+                 self.server.address, "--n", "4", "--keep", "2", "--max-evaluations", "30",
+                 "--out", folder], capture_output=True, text=True, timeout=120, env=os.environ)
+            self.assertEqual(completed.returncode, 0, completed.stderr)
+            self.assertRegex(completed.stdout, r"feasible \d+/4")
+            for name in ("quality.png", "best_grasp.png", "grasps.json"):
+                self.assertTrue(os.path.isfile(os.path.join(folder, name)), name)
 
 
 if __name__ == "__main__":

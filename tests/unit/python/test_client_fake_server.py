@@ -14,7 +14,7 @@ import numpy as np
 
 import frogger_client as fc
 from frogger_client import pb
-from frogger.v1 import frogger_pb2_grpc as pb_grpc
+from frogger_client._generated import frogger_pb2_grpc as pb_grpc
 from frogger_test_support import main
 
 NQ = 3
@@ -31,6 +31,12 @@ class FakeGraspService(pb_grpc.GraspServiceServicer):
         self.max_in_flight = 0
         self.refine_calls = 0
         self.fail_next_refines = 0  # answer this many Refine calls with UNAVAILABLE
+        self.refine_sizes = []  # candidates per Refine call, in arrival order
+        self.queue_limit = None  # a Refine of more candidates: RESOURCE_EXHAUSTED, no RetryInfo
+
+    def GetRobot(self, request, context):
+        return pb.RobotInfo(robot_id=request.robot_id,
+                            coordinate_names=[f"q{i}" for i in range(NQ)])
 
     def RegisterObject(self, request, context):
         object_id = f"sha256:{request.primitive.sphere.radius}"
@@ -45,17 +51,25 @@ class FakeGraspService(pb_grpc.GraspServiceServicer):
         q = [v + 1.0 for v in candidate.q.values]
         even_row = int(candidate.q.values[0]) // NQ % 2 == 0  # rows hold 3i, 3i+1, 3i+2
         return pb.GraspResult(candidate_index=index, q=q, feasible=even_row,
+                              normalized_min_weight=candidate.q.values[0] / 100.0,
                               solve_time=self.solve_seconds)
 
     def Refine(self, request, context):
         with self.lock:
             self.refine_calls += 1
+            self.refine_sizes.append(len(request.candidates))
+            if self.queue_limit is not None and len(request.candidates) > self.queue_limit:
+                context.abort(grpc.StatusCode.RESOURCE_EXHAUSTED, "can never fit the queue")
             if self.fail_next_refines:
                 self.fail_next_refines -= 1
                 context.abort(grpc.StatusCode.UNAVAILABLE, "replica going away")
             known = request.object_id in self.objects
         if not known:
             context.abort(grpc.StatusCode.NOT_FOUND, f"object_id '{request.object_id}' unknown")
+        for i, candidate in enumerate(request.candidates):  # a value the fake calls invalid
+            if candidate.q.values[0] == -999.0:
+                context.abort(grpc.StatusCode.INVALID_ARGUMENT,
+                              f"candidates[{i}].q: -999 is not allowed here")
         return pb.RefineResponse(results=[self._solve(c, i)
                                           for i, c in enumerate(request.candidates)])
 
@@ -68,7 +82,7 @@ class FakeGraspService(pb_grpc.GraspServiceServicer):
                 self.in_flight += 1
                 self.max_in_flight = max(self.max_in_flight, self.in_flight)
             # Answer in order but only after a while, so the client's window fills up.
-            if len(request.candidate.q.values) != NQ:
+            if request.candidate.q.values[0] == -999.0:
                 response = pb.RefineStreamResponse(candidate_index=index, error=pb.CandidateError(
                     code=grpc.StatusCode.INVALID_ARGUMENT.value[0], message="candidate.q: bad"))
             else:
@@ -101,6 +115,8 @@ class FakeServerTest(unittest.TestCase):
         self.assertEqual([m.candidate_index for m in results.messages], list(range(10)))
         self.assertEqual(results.rpcs, 4)
         self.assertAlmostEqual(results.acceptance_rate, 0.5)
+        # The best feasible by m·l* (which grows with the row here): rows 8, 6, 4.
+        self.assertEqual(results.best(3).tolist(), [8, 6, 4])
 
     def test_unavailable_chunk_is_sent_again(self):
         # The channel's retry policy sends it again: the client sees 2 RPCs, the server 4 calls.
@@ -159,14 +175,59 @@ class FakeServerTest(unittest.TestCase):
         np.testing.assert_array_equal(np.stack([g.q for g in answers]), self.candidates + 1.0)
 
     def test_stream_in_band_error_and_early_cancel(self):
-        rows = [self.candidates[0], np.zeros(NQ + 1), self.candidates[2]]
+        rows = [self.candidates[0], np.full(NQ, -999.0), self.candidates[2]]
         answers = list(self.client.refine_stream("r", "sphere", rows, in_flight=2))
         self.assertEqual(answers[1].error.code, grpc.StatusCode.INVALID_ARGUMENT)
-        self.assertEqual(answers[1].error.details, "candidate.q: bad")
+        self.assertEqual(answers[1].error.details, "candidates[1]: candidate.q: bad")
+        collected = self.client.refine_stream("r", "sphere", rows, in_flight=2).collect()
+        self.assertEqual(collected.failed.tolist(), [False, True, False])
+        self.assertTrue(np.isnan(collected.q[1]).all())
+        np.testing.assert_array_equal(collected.q[[0, 2]], self.candidates[[0, 2]] + 1.0)
         with self.client.refine_stream("r", "sphere", iter(self.candidates), in_flight=2) as s:
             first = next(s)
         self.assertEqual(first.index, 0)
         self.assertLess(s.sent, 10)  # cancelled: the producer was not drained
+
+    def test_a_failed_chunk_keeps_the_answered_ones_and_names_the_batch_index(self):
+        rows = self.candidates.copy()
+        rows[7, 0] = -999.0  # chunk [6, 9) fails on the server
+        with self.assertRaises(fc.BatchError) as caught:
+            self.client.refine("r", "sphere", rows, chunk_size=3, max_concurrent_rpcs=1)
+        error = caught.exception
+        self.assertEqual(error.code, grpc.StatusCode.INVALID_ARGUMENT)
+        # The server named candidates[1] of its RPC: the client names it in the whole batch.
+        self.assertIn("candidates[7].q", error.details)
+        self.assertEqual(error.field_violations, [])
+        self.assertEqual(error.partial.indices.tolist(), [0, 1, 2, 3, 4, 5])
+        np.testing.assert_array_equal(error.partial.q, rows[:6] + 1.0)
+        self.assertEqual(error.missing, [6, 7, 8, 9])
+
+    def test_a_chunk_that_never_fits_is_split_not_retried(self):
+        self.service.queue_limit = 3
+        results = self.client.refine("r", "sphere", self.candidates, chunk_size=10,
+                                     max_concurrent_rpcs=1)
+        np.testing.assert_array_equal(results.q, self.candidates + 1.0)
+        self.assertEqual(self.service.refine_sizes, [10, 5, 2, 3, 5, 2, 3])
+        self.assertEqual(results.rpcs, 7)
+        # A single candidate that never fits cannot be split: it fails at once.
+        self.service.queue_limit = 0
+        with self.assertRaises(fc.BatchError) as caught:
+            self.client.refine("r", "sphere", self.candidates[:1])
+        self.assertEqual(caught.exception.code, grpc.StatusCode.RESOURCE_EXHAUSTED)
+
+    def test_deadline_scales_with_the_chunk(self):
+        self.service.solve_seconds = 0.05
+        # 6 candidates of 50 ms: a 0.1 s base + 1 ms per candidate is too short ...
+        tight = fc.Client(self.client.target, timeout=0.1, timeout_per_candidate=0.001)
+        with self.assertRaises(fc.BatchError) as caught:
+            tight.refine("r", "sphere", self.candidates[:6])
+        self.assertEqual(caught.exception.code, grpc.StatusCode.DEADLINE_EXCEEDED)
+        # ... 0.1 s per candidate is enough; and timeout=None is no deadline at all.
+        ample = fc.Client(self.client.target, timeout=0.1, timeout_per_candidate=0.1)
+        self.assertEqual(len(ample.refine("r", "sphere", self.candidates[:6])), 6)
+        self.assertEqual(len(tight.refine("r", "sphere", self.candidates[:6], timeout=None)), 6)
+        tight.close()
+        ample.close()
 
 
 if __name__ == "__main__":

@@ -15,7 +15,7 @@ import numpy as np
 import frogger_client as fc
 from frogger_test_support import ServerProcess, main
 
-sys.path.insert(0, os.path.join(os.path.dirname(fc.__file__), os.pardir, "examples"))
+sys.path.insert(0, os.environ["FROGGER_PYTHON_EXAMPLES"])
 from learning_pipeline import StandInSampler  # noqa: E402
 
 OPTIONS = {"max_evaluations": 60, "seed": 2}
