@@ -5,6 +5,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <optional>
 #include <semaphore>
 #include <set>
@@ -306,12 +307,30 @@ std::future<std::vector<v1::GraspResult>> Client::refine_async(v1::RefineRequest
 
 void Client::refine_stream(const v1::RefineSetup& setup, const std::vector<v1::Candidate>& candidates,
                            std::size_t max_in_flight, const StreamCallback& on_answer) {
+  std::size_t next = 0;
+  refine_stream(
+      setup,
+      [&](v1::Candidate& candidate) {
+        if (next == candidates.size()) return false;
+        candidate = candidates[next++];
+        return true;
+      },
+      max_in_flight, on_answer);
+}
+
+void Client::refine_stream(const v1::RefineSetup& setup, const CandidateSource& next_candidate,
+                           std::size_t max_in_flight, const StreamCallback& on_answer) {
   if (max_in_flight == 0) max_in_flight = 1;
   std::size_t answered = 0;
-  // An exception from on_answer is the caller's: the stream is cancelled and wound down (no
-  // thread may be left joinable, no exception may cross a thread), then it is rethrown.
+  // Exceptions from the caller's source (writer thread) and callback (this thread) are the
+  // caller's: the stream is cancelled and wound down (no thread may be left joinable, no
+  // exception may cross a thread unmanaged), then the first one is rethrown.
   std::exception_ptr callback_error;
-  auto run = [&]() -> grpc::Status {
+  std::exception_ptr source_error;
+  // Candidates sent before the first answer: sent again when a fresh replica refuses the setup.
+  std::mutex taken_mutex;
+  std::vector<v1::Candidate> taken;
+  auto run = [&](std::vector<v1::Candidate> replay) -> grpc::Status {
     auto context = make_context();
     auto stream = stub_->RefineStream(context.get());
     v1::RefineStreamRequest first;
@@ -321,23 +340,42 @@ void Client::refine_stream(const v1::RefineSetup& setup, const std::vector<v1::C
     // frees a slot per answer.
     std::counting_semaphore<> slots(static_cast<std::ptrdiff_t>(max_in_flight));
     std::atomic<bool> stop_writing{false};
+    std::atomic<std::size_t> written{0};
+    std::atomic<bool> source_done{false};
     std::thread writer([&]() noexcept {
       try {
         v1::RefineStreamRequest message;
-        for (const v1::Candidate& candidate : candidates) {
+        std::size_t replayed = 0;
+        while (true) {
           slots.acquire();
           if (stop_writing) break;
-          *message.mutable_candidate() = candidate;
+          v1::Candidate* candidate = message.mutable_candidate();
+          if (replayed < replay.size()) {
+            *candidate = std::move(replay[replayed++]);
+          } else if (!next_candidate(*candidate)) {
+            break;
+          }
+          {
+            std::lock_guard lock(taken_mutex);
+            if (answered == 0) taken.push_back(*candidate);
+          }
           if (!stream->Write(message)) break;
+          ++written;
         }
+        source_done = true;
       } catch (...) {
-        context->TryCancel();  // e.g. out of memory copying a candidate: end the call
+        source_error = std::current_exception();
+        context->TryCancel();  // the caller's source failed (or out of memory): end the call
       }
       stream->WritesDone();
     });
     v1::RefineStreamResponse answer;
-    while (answered < candidates.size() && stream->Read(&answer)) {
-      ++answered;
+    while (stream->Read(&answer)) {
+      {
+        std::lock_guard lock(taken_mutex);
+        ++answered;
+        taken.clear();
+      }
       slots.release();
       try {
         on_answer(answer);
@@ -348,25 +386,33 @@ void Client::refine_stream(const v1::RefineSetup& setup, const std::vector<v1::C
       }
     }
     stop_writing = true;
-    slots.release(static_cast<std::ptrdiff_t>(candidates.size() + 1));
+    slots.release(static_cast<std::ptrdiff_t>(max_in_flight) + 1);
     writer.join();
     while (stream->Read(&answer)) {
     }
     grpc::Status status = stream->Finish();
-    if (status.ok() && answered < candidates.size()) {
+    if (status.ok() && (!source_done || answered < written)) {
       status = grpc::Status(grpc::StatusCode::INTERNAL,
                             "the stream ended after " + std::to_string(answered) + " of " +
-                                std::to_string(candidates.size()) + " answers");
+                                std::to_string(written.load()) + " answers");
     }
     return status;
   };
-  grpc::Status status = run();
+  grpc::Status status = run({});
   if (callback_error) std::rethrow_exception(callback_error);
-  // A fresh replica fails the setup before answering anything: register again and retry.
+  if (source_error) std::rethrow_exception(source_error);
+  // A fresh replica fails the setup before answering anything: register again and retry, with
+  // the candidates already taken from the source sent again first.
   if (status.error_code() == grpc::StatusCode::NOT_FOUND && answered == 0 &&
       reregister(setup.robot_id(), setup.object_id())) {
-    status = run();
+    std::vector<v1::Candidate> replay;
+    {
+      std::lock_guard lock(taken_mutex);
+      replay.swap(taken);
+    }
+    status = run(std::move(replay));
     if (callback_error) std::rethrow_exception(callback_error);
+    if (source_error) std::rethrow_exception(source_error);
   }
   throw_unless_ok("RefineStream", status);
 }

@@ -17,6 +17,8 @@
 // registration whose deadline passes (the server stops building and goes on serving).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -29,6 +31,7 @@
 #include <numbers>
 #include <random>
 #include <sstream>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -935,6 +938,58 @@ TEST_F(AdversarialServer, AClientCallbackThatThrowsPropagatesCleanly) {
                CallbackFailure);
   EXPECT_EQ(calls, 1);
   expect_alive("a client callback that throws");
+}
+
+// The C++ client library's refine_stream from a source: candidates are drawn lazily (never more
+// than the window ahead of the answers), every one is answered, and a source that throws ends
+// the stream with its exception rethrown to the caller (not std::terminate).
+TEST_F(AdversarialServer, AClientStreamFromASourceIsLazyAndASourceThatThrowsPropagates) {
+  struct SourceFailure {};
+  frogger::ClientOptions options;
+  options.target = server_->target();
+  options.connect_timeout = std::chrono::milliseconds(10000);
+  frogger::Client client(options);
+  v1::RefineSetup setup;
+  setup.set_robot_id("allegro_rh");
+  setup.set_object_id("sphere");
+  *setup.mutable_options() = fast_options();
+  std::atomic<int> drawn{0};
+  std::atomic<int> answers{0};
+  std::atomic<int> most_ahead{0};
+  std::set<std::uint32_t> indices;
+  client.refine_stream(
+      setup,
+      [&](v1::Candidate& candidate) {
+        if (drawn == 5) return false;
+        most_ahead = std::max(most_ahead.load(), drawn - answers);
+        candidate = good_candidate();
+        ++drawn;
+        return true;
+      },
+      2,
+      [&](const v1::RefineStreamResponse& answer) {
+        ++answers;
+        indices.insert(answer.candidate_index());
+        EXPECT_FALSE(answer.has_error()) << answer.error().message();
+      });
+  EXPECT_EQ(answers.load(), 5);
+  EXPECT_EQ(indices, (std::set<std::uint32_t>{0, 1, 2, 3, 4}));
+  EXPECT_LE(most_ahead.load(), 2);
+
+  int received = 0;
+  int calls = 0;
+  EXPECT_THROW(client.refine_stream(
+                   setup,
+                   [&](v1::Candidate& candidate) {
+                     if (++calls == 3) throw SourceFailure{};
+                     candidate = good_candidate();
+                     return true;
+                   },
+                   1, [&](const v1::RefineStreamResponse&) { ++received; }),
+               SourceFailure);
+  EXPECT_EQ(calls, 3);
+  EXPECT_LE(received, 2);
+  expect_alive("a client source that throws");
 }
 
 // Observation 5: a model larger than the whole budget is refused at registration.

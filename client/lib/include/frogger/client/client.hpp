@@ -68,6 +68,11 @@ struct ChunkOptions {
 /// result or its in-band error.
 using StreamCallback = std::function<void(const v1::RefineStreamResponse&)>;
 
+/// The input of refine_stream(): fills `candidate` with the next candidate and returns true, or
+/// returns false when there are no more. Called on the stream's writer thread, only as far
+/// ahead as the window of unanswered candidates allows (so a sampler runs lazily).
+using CandidateSource = std::function<bool(v1::Candidate& candidate)>;
+
 class Client {
  public:
   /// Connects to options.target and waits until the channel is ready.
@@ -114,6 +119,11 @@ class Client {
   /// An exception thrown by `on_answer` cancels the stream and propagates to the caller
   /// unchanged (after the stream's threads are wound down).
   void refine_stream(const v1::RefineSetup& setup, const std::vector<v1::Candidate>& candidates,
+                     std::size_t max_in_flight, const StreamCallback& on_answer);
+  /// The same with candidates drawn from `next_candidate` until it returns false. An exception
+  /// it throws cancels the stream and is rethrown to the caller unchanged (never
+  /// std::terminate), after the answers already received were passed to `on_answer`.
+  void refine_stream(const v1::RefineSetup& setup, const CandidateSource& next_candidate,
                      std::size_t max_in_flight, const StreamCallback& on_answer);
 
   /// Server-side sampling + refinement: calls `on_grasp` for each feasible grasp as it arrives
