@@ -162,6 +162,7 @@ int run_remote(const RefineCommandOptions& o) {
   remote.friction_coefficient = o.friction_coefficient;
   remote.time_limit_s = o.generate ? o.trial_time_limit_s : 0.0;
   remote.max_evaluations = o.max_evaluations;
+  remote.max_solves_per_trial = o.max_solves_per_trial;
   remote.edge_margin = o.edge_margin;
   remote.torques_about_origin = o.torque_reference == "origin";  // CLI11 checked: com or origin
   remote.json_path = o.json_path;

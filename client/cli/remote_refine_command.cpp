@@ -76,6 +76,9 @@ void fill_options(const RemoteRefineOptions& o, bool on_table, v1::RefineOptions
   options->set_seed(o.seed);
   if (o.friction_coefficient > 0.0) options->set_friction_coefficient(o.friction_coefficient);
   if (o.max_evaluations > 0) options->set_max_evaluations(static_cast<std::uint32_t>(o.max_evaluations));
+  if (o.max_solves_per_trial > 0) {
+    options->set_max_solves_per_trial(static_cast<std::uint32_t>(o.max_solves_per_trial));
+  }
   if (o.edge_margin > 0.0) options->set_edge_margin(o.edge_margin);
   if (o.torques_about_origin) options->set_torque_reference(v1::TORQUE_REFERENCE_OBJECT_ORIGIN);
 }
@@ -88,6 +91,10 @@ int run_remote_refine(const RemoteRefineOptions& o) {
     require(o.num_candidates >= 1, "--n: must be at least 1");
     require(o.method == "frogger" || o.method == "wu", "--method: '" + o.method + "' is not a method (frogger, wu)");
     require(o.time_limit_s >= 0.0, "--time-limit: must be > 0");
+    require(o.max_solves_per_trial >= 0, "--max-solves: must be at least 0");
+    require(o.mode == RemoteMode::kGenerate || o.max_solves_per_trial == 0,
+            "--max-solves: a remote refine makes exactly one solve per candidate; the limit applies "
+            "to generate (resampling until feasible), not to refine --server");
     const RobotModelPtr robot = o.urdf.empty() ? load_robot_spec(o.robot, "--robot") : load_robot_files(o.urdf, o.hand);
     const auto object_model = load_object_spec(o.object, o.scale, "--object");
     RefineOptions options;
@@ -109,6 +116,7 @@ int run_remote_refine(const RemoteRefineOptions& o) {
 
     const auto start = std::chrono::steady_clock::now();
     std::vector<v1::GraspResult> results;
+    std::vector<std::uint32_t> solves;  // generate: solves of each grasp's trial
     if (o.mode == RemoteMode::kGenerate) {
       v1::GenerateRequest request;
       request.set_robot_id(robot_id);
@@ -121,6 +129,7 @@ int run_remote_refine(const RemoteRefineOptions& o) {
              print_result_line(g.result(), std::cout);
            })) {
         results.push_back(grasp.result());
+        solves.push_back(grasp.solves());
       }
     } else {
       v1::RefineRequest request;
@@ -177,7 +186,10 @@ int run_remote_refine(const RemoteRefineOptions& o) {
                              {"torque_reference", o.torques_about_origin ? "origin" : "com"}};
       document["coordinate_names"] = robot->coordinate_names();
       nlohmann::json records = nlohmann::json::array();
-      for (const v1::GraspResult& result : results) records.push_back(grasp_result_json(result));
+      for (std::size_t i = 0; i < results.size(); ++i) {
+        records.push_back(grasp_result_json(results[i]));
+        if (i < solves.size()) records.back()["solves"] = solves[i];
+      }
       document["results"] = std::move(records);
       write_json_file(document, o.json_path, "--json");
       std::cout << "wrote " << o.json_path << "\n";

@@ -42,6 +42,9 @@ struct RemoteRefineOptions {
   double friction_coefficient = 0.0;  ///< 0: the server's default
   double time_limit_s = 0.0;          ///< generate: total limit (0: the server's default)
   int max_evaluations = 0;            ///< 0: the server's default
+  /// generate: RefineOptions.max_solves_per_trial (0: only the time limit stops a trial). A
+  /// remote refine makes one solve per candidate: a nonzero value there is an error, not ignored.
+  int max_solves_per_trial = 0;
   double edge_margin = 0.0;           ///< RefineOptions.edge_margin (m); 0: off
   bool torques_about_origin = false;  ///< RefineOptions.torque_reference = OBJECT_ORIGIN
   std::string json_path;

@@ -187,6 +187,21 @@ TEST_F(CliRemote, GenerateStreamsTheRequestedFeasibleGrasps) {
   fs::remove(out);
 }
 
+TEST_F(CliRemote, MaxSolvesReachesTheServerOrIsRefused) {
+  const fs::path out = temp_path("cli_remote_max_solves.json");
+  RunResult r = run("generate --robot allegro_rh --object analytic_sphere --n 1 --seed 0 --time-limit 30"
+                    " --max-solves 1 --json " + out.string() + server());
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  const nlohmann::json doc = read_json(out);
+  ASSERT_EQ(doc["results"].size(), 1u) << r.output;
+  EXPECT_EQ(doc["results"][0]["solves"].get<int>(), 1);  // a trial stopped after one solve
+  fs::remove(out);
+  // A remote refine makes one solve per candidate: the option is refused, never dropped.
+  r = run("refine --robot allegro_rh --object box --n 1 --max-solves 3" + server());
+  EXPECT_EQ(r.exit_status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("--max-solves"));
+}
+
 TEST_F(CliRemote, ServerAndInputErrorsHaveTheirExitStatus) {
   RunResult r = run("refine --robot allegro_rh --object no_such_object --n 1" + server());
   EXPECT_EQ(r.exit_status, 2) << r.output;
