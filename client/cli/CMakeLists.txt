@@ -4,6 +4,7 @@
 add_library(frogger_cli_support STATIC
   grasp_file.cpp
   grasp_setting.cpp
+  npy_matrix.cpp
   object_spec.cpp
   percentiles.cpp
   robot_spec.cpp

@@ -268,7 +268,7 @@ void add_trial_command(CLI::App& app, int& exit_status, bool generate) {
   if (!generate) {
     command->add_option("--candidates", options->candidates_path,
                         "With --server: refine the candidates of this JSON file ({\"candidates\": [[q...]]}, "
-                        "canonical q) instead of sampled ones")
+                        "canonical q) or .npy array (N, nq) of numpy.save instead of sampled ones")
         ->check(CLI::ExistingFile);
   }
 #endif

@@ -18,6 +18,7 @@
 
 #include "common/error.hpp"
 #include "grasp_setting.hpp"
+#include "npy_matrix.hpp"
 #include "object_spec.hpp"
 #include "percentiles.hpp"
 #include "refine/trial_loop.hpp"
@@ -44,12 +45,29 @@ void print_result_line(const v1::GraspResult& result, std::ostream& out) {
       << (result.first_violated().empty() ? std::string("-") : result.first_violated()) << "\n";
 }
 
-// {"candidates": [[q...], ...]}: each q in the canonical order with nq finite entries.
+// {"candidates": [[q...], ...]} or a .npy array (N, nq) of float64/float32 (numpy.save): each q
+// in the canonical order with nq finite entries.
 std::vector<std::vector<double>> read_candidates(const std::string& path, int nq) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   require(static_cast<bool>(in), "--candidates: cannot open '" + path + "'");
   std::stringstream text;
   text << in.rdbuf();
+  if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".npy") == 0) {
+    const Eigen::MatrixXd rows = parse_npy_matrix(text.str(), "--candidates: '" + path + "'");
+    require(rows.cols() == nq, "--candidates: '" + path + "' has rows of " + std::to_string(rows.cols()) +
+                                   " values, the robot has nq = " + std::to_string(nq));
+    std::vector<std::vector<double>> candidates;
+    for (Eigen::Index i = 0; i < rows.rows(); ++i) {
+      std::vector<double> q;
+      for (Eigen::Index j = 0; j < rows.cols(); ++j) {
+        require(std::isfinite(rows(i, j)), "--candidates: candidates[" + std::to_string(i) + "][" +
+                                               std::to_string(j) + "]: not a finite number");
+        q.push_back(rows(i, j));
+      }
+      candidates.push_back(std::move(q));
+    }
+    return candidates;
+  }
   const nlohmann::json document = parse_json_text(text.str(), "--candidates " + path);
   require(document.is_object() && document.contains("candidates") && document["candidates"].is_array() &&
               !document["candidates"].empty(),

@@ -13,6 +13,11 @@ frogger_add_test(test_cli_support
   LABELS unit)
 target_include_directories(test_cli_support PRIVATE ${table1_dir})
 
+frogger_add_test(test_npy_matrix
+  SOURCES test_npy_matrix.cpp
+  LIBS frogger_cli_support
+  LABELS unit)
+
 # End to end: runs the real executables on builtin objects.
 frogger_add_test(test_cli_end_to_end
   SOURCES test_cli_end_to_end.cpp

@@ -200,6 +200,30 @@ class AdversarialTest(unittest.TestCase):
                 with open(os.path.join(folder, "g.png"), "rb") as file:
                     self.assertEqual(file.read(8), b"\x89PNG\r\n\x1a\n")
 
+    def test_the_cli_refines_candidates_saved_with_numpy(self):
+        cli = os.environ.get("FROGGER_CLI")
+        if not cli:  # CMake sets it whenever the CLI is built
+            return
+        expected = self.client.refine(self.robot, "sphere", self.candidates[:3], options=FAST)
+        with tempfile.TemporaryDirectory() as folder:
+            path, out = os.path.join(folder, "c.npy"), os.path.join(folder, "out.json")
+            np.save(path, self.candidates[:3])
+            done = subprocess.run(
+                [cli, "refine", "--server", self.server.address, "--robot", "allegro_rh",
+                 "--object", "sphere", "--candidates", path, "--max-evaluations", "30",
+                 "--seed", "5", "--json", out], capture_output=True, text=True, timeout=90)
+            self.assertEqual(done.returncode, 0, done.stdout + done.stderr)
+            with open(out, encoding="utf-8") as file:
+                records = json.load(file)["results"]
+            np.testing.assert_array_equal([r["q"] for r in records], expected.q)
+            np.save(path, self.candidates[:2, :21])  # the wrong width: named, exit 2
+            done = subprocess.run(
+                [cli, "refine", "--server", self.server.address, "--robot", "allegro_rh",
+                 "--object", "sphere", "--candidates", path], capture_output=True, text=True,
+                timeout=60)
+            self.assertEqual(done.returncode, 2, done.stdout + done.stderr)
+            self.assertIn("has rows of 21 values, the robot has nq = 22", done.stderr)
+
 
 class ReadmeTest(unittest.TestCase):
     def test_the_readme_python_section_runs_in_the_venv(self):
