@@ -1,9 +1,11 @@
 # frogger_client: the C++ client library of the grasp server, installed as the CMake package
 # frogger_client (find_package(frogger_client) → frogger::frogger_client). It depends on the
-# generated API (frogger_proto) and gRPC only, not on the engine. Install only the client:
+# generated API (frogger_proto), gRPC and tinyxml2 (the URDF's mesh references) only, not on
+# the engine. Install only the client:
 #   cmake --install <build> --component frogger_client --prefix <prefix>
 find_package(Protobuf REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
+find_package(tinyxml2 REQUIRED)
 
 add_library(frogger_client STATIC
   src/client.cpp
@@ -16,7 +18,7 @@ target_include_directories(frogger_client
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_features(frogger_client PUBLIC cxx_std_20)
 target_link_libraries(frogger_client PUBLIC frogger_proto gRPC::grpc++ Threads::Threads
-                                     PRIVATE $<BUILD_INTERFACE:frogger_warnings>)
+                                     PRIVATE tinyxml2::tinyxml2 $<BUILD_INTERFACE:frogger_warnings>)
 set_target_properties(frogger_client PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 include(GNUInstallDirs)

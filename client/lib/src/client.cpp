@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <fstream>
@@ -11,9 +12,11 @@
 #include <set>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include <grpcpp/create_channel.h>
 #include <grpcpp/security/credentials.h>
+#include <tinyxml2.h>
 
 #include "channel_config.hpp"
 #include "health_probe.hpp"
@@ -21,6 +24,38 @@
 namespace frogger {
 
 namespace {
+
+// The filename attribute of every <mesh> element of a URDF, in document order, read with
+// tinyxml2: comments, CDATA, either quote and entities are what XML says they are (a text scan
+// took a commented-out <mesh> for a reference to upload).
+std::vector<std::string> urdf_mesh_filenames(const std::string& urdf, const std::string& source) {
+  tinyxml2::XMLDocument document;
+  if (document.Parse(urdf.data(), urdf.size()) != tinyxml2::XML_SUCCESS) {
+    throw ClientError("read " + source,
+                      grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                                   std::string("the URDF is not well-formed XML: ") + document.ErrorStr()));
+  }
+  std::vector<std::string> filenames;
+  std::vector<const tinyxml2::XMLElement*> pending;  // depth first, without recursion
+  if (document.RootElement() != nullptr) pending.push_back(document.RootElement());
+  while (!pending.empty()) {
+    const tinyxml2::XMLElement* element = pending.back();
+    pending.pop_back();
+    if (std::strcmp(element->Name(), "mesh") == 0) {
+      if (const char* filename = element->Attribute("filename"); filename != nullptr && *filename != '\0') {
+        filenames.emplace_back(filename);
+      }
+    }
+    // Children pushed last-first, so that they are visited in document order.
+    std::vector<const tinyxml2::XMLElement*> children;
+    for (const tinyxml2::XMLElement* child = element->FirstChildElement(); child != nullptr;
+         child = child->NextSiblingElement()) {
+      children.push_back(child);
+    }
+    pending.insert(pending.end(), children.rbegin(), children.rend());
+  }
+  return filenames;
+}
 
 std::string read_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -123,22 +158,12 @@ std::string Client::register_robot_files(const std::string& urdf_path,
   request.set_hand_spec(read_file(hand_spec_path));
   const std::filesystem::path directory = std::filesystem::path(urdf_path).parent_path();
   std::set<std::string> seen;
-  const std::string& urdf = request.urdf();
-  // Every filename="..." attribute inside a <mesh .../> element (a plain scan: URDF meshes have
-  // no nesting, and std::regex trips GCC 12's -Wmaybe-uninitialized under sanitizers).
-  for (std::size_t at = urdf.find("<mesh"); at != std::string::npos; at = urdf.find("<mesh", at + 5)) {
-    const std::size_t end = urdf.find('>', at);
-    const std::size_t attribute = urdf.find("filename", at);
-    if (attribute == std::string::npos || attribute > end) continue;
-    const std::size_t open = urdf.find_first_of("\"'", attribute);
-    if (open == std::string::npos || open > end) continue;
-    const std::size_t close = urdf.find(urdf[open], open + 1);
-    if (close == std::string::npos || close > end) continue;
-    const std::string filename = urdf.substr(open + 1, close - open - 1);
+  for (const std::string& filename : urdf_mesh_filenames(request.urdf(), urdf_path)) {
     if (!seen.insert(filename).second) continue;
     std::string relative = filename;
     if (relative.starts_with("package://")) {
-      relative = relative.substr(relative.find('/', std::string("package://").size()) + 1);
+      const std::size_t slash = relative.find('/', std::string("package://").size());
+      relative = slash == std::string::npos ? std::string() : relative.substr(slash + 1);
     } else if (relative.starts_with("file://")) {
       relative = relative.substr(std::string("file://").size());
     }

@@ -55,7 +55,7 @@ frogger_add_test(test_adversarial_server
   LIBS frogger_proto frogger_client frogger_test_health_check_proto
   LABELS integration)
 target_compile_definitions(test_adversarial_server PRIVATE
-  FROGGER_SERVER_BINARY="$<TARGET_FILE:frogger-server>")
+  FROGGER_SERVER_BINARY="$<TARGET_FILE:frogger-server>" FROGGER_ASSETS_DIR="${FROGGER_ASSETS_DIR}")
 add_dependencies(test_adversarial_server frogger-server)
 
 frogger_add_test(test_engine_solver

@@ -992,6 +992,47 @@ TEST_F(AdversarialServer, AClientStreamFromASourceIsLazyAndASourceThatThrowsProp
   expect_alive("a client source that throws");
 }
 
+// The C++ client's register_robot_files reads the URDF's <mesh> references as XML: a
+// commented-out <mesh> of a missing file is not a reference (a text scan tried to upload it), a
+// single-quoted filename after a '>' inside another attribute is one, malformed XML is refused.
+TEST_F(AdversarialServer, AClientReadsUrdfMeshReferencesAsXml) {
+  namespace fs = std::filesystem;
+  const fs::path folder = fs::temp_directory_path() / ("frogger_urdf_xml_" + std::to_string(::getpid()));
+  fs::create_directories(folder / "meshes");
+  const fs::path assets = fs::path(FROGGER_ASSETS_DIR) / "robots" / "allegro_rh";
+  std::ifstream in(assets / "allegro_rh.urdf");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string urdf = text.str();
+  const std::string palm = "<link name=\"algr_rh_palm\">";
+  const std::size_t at = urdf.find(palm);
+  ASSERT_NE(at, std::string::npos);
+  urdf.replace(at, palm.size(),
+               "<!-- <mesh filename=\"meshes/no_such_mesh.stl\"/> -->\n" + palm +
+                   "\n<visual name='a>b'><geometry><mesh filename='package://allegro/meshes/box.obj'/>"
+                   "</geometry></visual>");
+  std::ofstream(folder / "hand.urdf") << urdf;
+  std::ofstream(folder / "meshes" / "box.obj") << kCubeObj;
+  frogger::ClientOptions options;
+  options.target = server_->target();
+  options.connect_timeout = std::chrono::milliseconds(10000);
+  frogger::Client client(options);
+  std::string id;
+  EXPECT_NO_THROW(id = client.register_robot_files((folder / "hand.urdf").string(),
+                                                   (assets / "allegro_rh.hand.json").string()));
+  EXPECT_EQ(id.rfind("sha256:", 0), 0u) << id;
+  std::ofstream(folder / "broken.urdf") << "<robot name='r'><link name='a'></robot>";
+  try {
+    client.register_robot_files((folder / "broken.urdf").string(), (assets / "allegro_rh.hand.json").string());
+    ADD_FAILURE() << "a malformed URDF was accepted";
+  } catch (const frogger::ClientError& error) {
+    EXPECT_EQ(error.code(), grpc::StatusCode::INVALID_ARGUMENT);
+    EXPECT_NE(std::string(error.what()).find("not well-formed XML"), std::string::npos) << error.what();
+  }
+  fs::remove_all(folder);
+  expect_alive("a URDF with commented-out and quoted mesh references");
+}
+
 // Observation 5: a model larger than the whole budget is refused at registration.
 TEST(AdversarialServerBudget, AModelLargerThanTheCacheBudgetIsResourceExhausted) {
   ServerProcess server(server_args("1"));
