@@ -62,8 +62,11 @@ class AsyncClientTest(unittest.TestCase):
         async def body(client):
             seen = []
             # 8 candidates in one chunk never fit a queue of 6: split into 4 + 4.
+            # One RPC at a time: two halves in flight together could find the queue full for now
+            # (a retry, not a split), which would make the count of RPCs depend on timing.
             results = await client.refine("allegro_rh", "sphere", self.candidates, options=FAST,
-                                          chunk_size=8, on_result=seen.append)
+                                          chunk_size=8, max_concurrent_rpcs=1,
+                                          on_result=seen.append)
             self.assertEqual(results.rpcs, 3)
             np.testing.assert_array_equal(results.q, self.expected.q)
             self.assertEqual(sorted(g.index for g in seen), list(range(8)))
@@ -121,7 +124,12 @@ class AsyncClientTest(unittest.TestCase):
             messages = [m async for m in client.generate_stream(
                 "allegro_rh", "sphere", 1, seed=3, time_limit=30.0,
                 options={"max_evaluations": 300})]
-            self.assertEqual(list(messages[0].result.q), list(generated.q[0]))
+            self.assertEqual(len(messages), 1)
+            self.assertTrue(messages[0].result.feasible)
+            # Trials run in parallel, so which trial finds the grasp first depends on timing;
+            # the same trial gives the same grasp (it depends on (seed, trial index) only).
+            if messages[0].result.candidate_index == generated.indices[0]:
+                self.assertEqual(list(messages[0].result.q), list(generated.q[0]))
 
         self.run_async(body)
 

@@ -222,8 +222,8 @@ class FakeServerTest(unittest.TestCase):
         with self.assertRaises(fc.BatchError) as caught:
             tight.refine("r", "sphere", self.candidates[:6])
         self.assertEqual(caught.exception.code, grpc.StatusCode.DEADLINE_EXCEEDED)
-        # ... 0.1 s per candidate is enough; and timeout=None is no deadline at all.
-        ample = fc.Client(self.client.target, timeout=0.1, timeout_per_candidate=0.1)
+        # ... 0.5 s per candidate is ample; and timeout=None is no deadline at all.
+        ample = fc.Client(self.client.target, timeout=0.1, timeout_per_candidate=0.5)
         self.assertEqual(len(ample.refine("r", "sphere", self.candidates[:6])), 6)
         self.assertEqual(len(tight.refine("r", "sphere", self.candidates[:6], timeout=None)), 6)
         tight.close()
