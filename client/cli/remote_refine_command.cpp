@@ -18,6 +18,7 @@
 
 #include "common/error.hpp"
 #include "grasp_setting.hpp"
+#include "npy_matrix.hpp"
 #include "object_spec.hpp"
 #include "percentiles.hpp"
 #include "refine/trial_loop.hpp"
@@ -44,12 +45,29 @@ void print_result_line(const v1::GraspResult& result, std::ostream& out) {
       << (result.first_violated().empty() ? std::string("-") : result.first_violated()) << "\n";
 }
 
-// {"candidates": [[q...], ...]}: each q in the canonical order with nq finite entries.
+// {"candidates": [[q...], ...]} or a .npy array (N, nq) of float64/float32 (numpy.save): each q
+// in the canonical order with nq finite entries.
 std::vector<std::vector<double>> read_candidates(const std::string& path, int nq) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   require(static_cast<bool>(in), "--candidates: cannot open '" + path + "'");
   std::stringstream text;
   text << in.rdbuf();
+  if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".npy") == 0) {
+    const Eigen::MatrixXd rows = parse_npy_matrix(text.str(), "--candidates: '" + path + "'");
+    require(rows.cols() == nq, "--candidates: '" + path + "' has rows of " + std::to_string(rows.cols()) +
+                                   " values, the robot has nq = " + std::to_string(nq));
+    std::vector<std::vector<double>> candidates;
+    for (Eigen::Index i = 0; i < rows.rows(); ++i) {
+      std::vector<double> q;
+      for (Eigen::Index j = 0; j < rows.cols(); ++j) {
+        require(std::isfinite(rows(i, j)), "--candidates: candidates[" + std::to_string(i) + "][" +
+                                               std::to_string(j) + "]: not a finite number");
+        q.push_back(rows(i, j));
+      }
+      candidates.push_back(std::move(q));
+    }
+    return candidates;
+  }
   const nlohmann::json document = parse_json_text(text.str(), "--candidates " + path);
   require(document.is_object() && document.contains("candidates") && document["candidates"].is_array() &&
               !document["candidates"].empty(),
@@ -76,6 +94,9 @@ void fill_options(const RemoteRefineOptions& o, bool on_table, v1::RefineOptions
   options->set_seed(o.seed);
   if (o.friction_coefficient > 0.0) options->set_friction_coefficient(o.friction_coefficient);
   if (o.max_evaluations > 0) options->set_max_evaluations(static_cast<std::uint32_t>(o.max_evaluations));
+  if (o.max_solves_per_trial > 0) {
+    options->set_max_solves_per_trial(static_cast<std::uint32_t>(o.max_solves_per_trial));
+  }
   if (o.edge_margin > 0.0) options->set_edge_margin(o.edge_margin);
   if (o.torques_about_origin) options->set_torque_reference(v1::TORQUE_REFERENCE_OBJECT_ORIGIN);
 }
@@ -88,6 +109,10 @@ int run_remote_refine(const RemoteRefineOptions& o) {
     require(o.num_candidates >= 1, "--n: must be at least 1");
     require(o.method == "frogger" || o.method == "wu", "--method: '" + o.method + "' is not a method (frogger, wu)");
     require(o.time_limit_s >= 0.0, "--time-limit: must be > 0");
+    require(o.max_solves_per_trial >= 0, "--max-solves: must be at least 0");
+    require(o.mode == RemoteMode::kGenerate || o.max_solves_per_trial == 0,
+            "--max-solves: a remote refine makes exactly one solve per candidate; the limit applies "
+            "to generate (resampling until feasible), not to refine --server");
     const RobotModelPtr robot = o.urdf.empty() ? load_robot_spec(o.robot, "--robot") : load_robot_files(o.urdf, o.hand);
     const auto object_model = load_object_spec(o.object, o.scale, "--object");
     RefineOptions options;
@@ -109,6 +134,7 @@ int run_remote_refine(const RemoteRefineOptions& o) {
 
     const auto start = std::chrono::steady_clock::now();
     std::vector<v1::GraspResult> results;
+    std::vector<std::uint32_t> solves;  // generate: solves of each grasp's trial
     if (o.mode == RemoteMode::kGenerate) {
       v1::GenerateRequest request;
       request.set_robot_id(robot_id);
@@ -121,6 +147,7 @@ int run_remote_refine(const RemoteRefineOptions& o) {
              print_result_line(g.result(), std::cout);
            })) {
         results.push_back(grasp.result());
+        solves.push_back(grasp.solves());
       }
     } else {
       v1::RefineRequest request;
@@ -177,7 +204,10 @@ int run_remote_refine(const RemoteRefineOptions& o) {
                              {"torque_reference", o.torques_about_origin ? "origin" : "com"}};
       document["coordinate_names"] = robot->coordinate_names();
       nlohmann::json records = nlohmann::json::array();
-      for (const v1::GraspResult& result : results) records.push_back(grasp_result_json(result));
+      for (std::size_t i = 0; i < results.size(); ++i) {
+        records.push_back(grasp_result_json(results[i]));
+        if (i < solves.size()) records.back()["solves"] = solves[i];
+      }
       document["results"] = std::move(records);
       write_json_file(document, o.json_path, "--json");
       std::cout << "wrote " << o.json_path << "\n";

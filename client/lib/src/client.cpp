@@ -2,17 +2,21 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <optional>
 #include <semaphore>
 #include <set>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include <grpcpp/create_channel.h>
 #include <grpcpp/security/credentials.h>
+#include <tinyxml2.h>
 
 #include "channel_config.hpp"
 #include "health_probe.hpp"
@@ -20,6 +24,38 @@
 namespace frogger {
 
 namespace {
+
+// The filename attribute of every <mesh> element of a URDF, in document order, read with
+// tinyxml2: comments, CDATA, either quote and entities are what XML says they are (a text scan
+// took a commented-out <mesh> for a reference to upload).
+std::vector<std::string> urdf_mesh_filenames(const std::string& urdf, const std::string& source) {
+  tinyxml2::XMLDocument document;
+  if (document.Parse(urdf.data(), urdf.size()) != tinyxml2::XML_SUCCESS) {
+    throw ClientError("read " + source,
+                      grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                                   std::string("the URDF is not well-formed XML: ") + document.ErrorStr()));
+  }
+  std::vector<std::string> filenames;
+  std::vector<const tinyxml2::XMLElement*> pending;  // depth first, without recursion
+  if (document.RootElement() != nullptr) pending.push_back(document.RootElement());
+  while (!pending.empty()) {
+    const tinyxml2::XMLElement* element = pending.back();
+    pending.pop_back();
+    if (std::strcmp(element->Name(), "mesh") == 0) {
+      if (const char* filename = element->Attribute("filename"); filename != nullptr && *filename != '\0') {
+        filenames.emplace_back(filename);
+      }
+    }
+    // Children pushed last-first, so that they are visited in document order.
+    std::vector<const tinyxml2::XMLElement*> children;
+    for (const tinyxml2::XMLElement* child = element->FirstChildElement(); child != nullptr;
+         child = child->NextSiblingElement()) {
+      children.push_back(child);
+    }
+    pending.insert(pending.end(), children.rbegin(), children.rend());
+  }
+  return filenames;
+}
 
 std::string read_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -122,22 +158,12 @@ std::string Client::register_robot_files(const std::string& urdf_path,
   request.set_hand_spec(read_file(hand_spec_path));
   const std::filesystem::path directory = std::filesystem::path(urdf_path).parent_path();
   std::set<std::string> seen;
-  const std::string& urdf = request.urdf();
-  // Every filename="..." attribute inside a <mesh .../> element (a plain scan: URDF meshes have
-  // no nesting, and std::regex trips GCC 12's -Wmaybe-uninitialized under sanitizers).
-  for (std::size_t at = urdf.find("<mesh"); at != std::string::npos; at = urdf.find("<mesh", at + 5)) {
-    const std::size_t end = urdf.find('>', at);
-    const std::size_t attribute = urdf.find("filename", at);
-    if (attribute == std::string::npos || attribute > end) continue;
-    const std::size_t open = urdf.find_first_of("\"'", attribute);
-    if (open == std::string::npos || open > end) continue;
-    const std::size_t close = urdf.find(urdf[open], open + 1);
-    if (close == std::string::npos || close > end) continue;
-    const std::string filename = urdf.substr(open + 1, close - open - 1);
+  for (const std::string& filename : urdf_mesh_filenames(request.urdf(), urdf_path)) {
     if (!seen.insert(filename).second) continue;
     std::string relative = filename;
     if (relative.starts_with("package://")) {
-      relative = relative.substr(relative.find('/', std::string("package://").size()) + 1);
+      const std::size_t slash = relative.find('/', std::string("package://").size());
+      relative = slash == std::string::npos ? std::string() : relative.substr(slash + 1);
     } else if (relative.starts_with("file://")) {
       relative = relative.substr(std::string("file://").size());
     }
@@ -306,12 +332,30 @@ std::future<std::vector<v1::GraspResult>> Client::refine_async(v1::RefineRequest
 
 void Client::refine_stream(const v1::RefineSetup& setup, const std::vector<v1::Candidate>& candidates,
                            std::size_t max_in_flight, const StreamCallback& on_answer) {
+  std::size_t next = 0;
+  refine_stream(
+      setup,
+      [&](v1::Candidate& candidate) {
+        if (next == candidates.size()) return false;
+        candidate = candidates[next++];
+        return true;
+      },
+      max_in_flight, on_answer);
+}
+
+void Client::refine_stream(const v1::RefineSetup& setup, const CandidateSource& next_candidate,
+                           std::size_t max_in_flight, const StreamCallback& on_answer) {
   if (max_in_flight == 0) max_in_flight = 1;
   std::size_t answered = 0;
-  // An exception from on_answer is the caller's: the stream is cancelled and wound down (no
-  // thread may be left joinable, no exception may cross a thread), then it is rethrown.
+  // Exceptions from the caller's source (writer thread) and callback (this thread) are the
+  // caller's: the stream is cancelled and wound down (no thread may be left joinable, no
+  // exception may cross a thread unmanaged), then the first one is rethrown.
   std::exception_ptr callback_error;
-  auto run = [&]() -> grpc::Status {
+  std::exception_ptr source_error;
+  // Candidates sent before the first answer: sent again when a fresh replica refuses the setup.
+  std::mutex taken_mutex;
+  std::vector<v1::Candidate> taken;
+  auto run = [&](std::vector<v1::Candidate> replay) -> grpc::Status {
     auto context = make_context();
     auto stream = stub_->RefineStream(context.get());
     v1::RefineStreamRequest first;
@@ -321,23 +365,42 @@ void Client::refine_stream(const v1::RefineSetup& setup, const std::vector<v1::C
     // frees a slot per answer.
     std::counting_semaphore<> slots(static_cast<std::ptrdiff_t>(max_in_flight));
     std::atomic<bool> stop_writing{false};
+    std::atomic<std::size_t> written{0};
+    std::atomic<bool> source_done{false};
     std::thread writer([&]() noexcept {
       try {
         v1::RefineStreamRequest message;
-        for (const v1::Candidate& candidate : candidates) {
+        std::size_t replayed = 0;
+        while (true) {
           slots.acquire();
           if (stop_writing) break;
-          *message.mutable_candidate() = candidate;
+          v1::Candidate* candidate = message.mutable_candidate();
+          if (replayed < replay.size()) {
+            *candidate = std::move(replay[replayed++]);
+          } else if (!next_candidate(*candidate)) {
+            break;
+          }
+          {
+            std::lock_guard lock(taken_mutex);
+            if (answered == 0) taken.push_back(*candidate);
+          }
           if (!stream->Write(message)) break;
+          ++written;
         }
+        source_done = true;
       } catch (...) {
-        context->TryCancel();  // e.g. out of memory copying a candidate: end the call
+        source_error = std::current_exception();
+        context->TryCancel();  // the caller's source failed (or out of memory): end the call
       }
       stream->WritesDone();
     });
     v1::RefineStreamResponse answer;
-    while (answered < candidates.size() && stream->Read(&answer)) {
-      ++answered;
+    while (stream->Read(&answer)) {
+      {
+        std::lock_guard lock(taken_mutex);
+        ++answered;
+        taken.clear();
+      }
       slots.release();
       try {
         on_answer(answer);
@@ -348,25 +411,33 @@ void Client::refine_stream(const v1::RefineSetup& setup, const std::vector<v1::C
       }
     }
     stop_writing = true;
-    slots.release(static_cast<std::ptrdiff_t>(candidates.size() + 1));
+    slots.release(static_cast<std::ptrdiff_t>(max_in_flight) + 1);
     writer.join();
     while (stream->Read(&answer)) {
     }
     grpc::Status status = stream->Finish();
-    if (status.ok() && answered < candidates.size()) {
+    if (status.ok() && (!source_done || answered < written)) {
       status = grpc::Status(grpc::StatusCode::INTERNAL,
                             "the stream ended after " + std::to_string(answered) + " of " +
-                                std::to_string(candidates.size()) + " answers");
+                                std::to_string(written.load()) + " answers");
     }
     return status;
   };
-  grpc::Status status = run();
+  grpc::Status status = run({});
   if (callback_error) std::rethrow_exception(callback_error);
-  // A fresh replica fails the setup before answering anything: register again and retry.
+  if (source_error) std::rethrow_exception(source_error);
+  // A fresh replica fails the setup before answering anything: register again and retry, with
+  // the candidates already taken from the source sent again first.
   if (status.error_code() == grpc::StatusCode::NOT_FOUND && answered == 0 &&
       reregister(setup.robot_id(), setup.object_id())) {
-    status = run();
+    std::vector<v1::Candidate> replay;
+    {
+      std::lock_guard lock(taken_mutex);
+      replay.swap(taken);
+    }
+    status = run(std::move(replay));
     if (callback_error) std::rethrow_exception(callback_error);
+    if (source_error) std::rethrow_exception(source_error);
   }
   throw_unless_ok("RefineStream", status);
 }
