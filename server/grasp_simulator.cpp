@@ -43,7 +43,10 @@ SimOptions to_sim_options(const v1::SimulationOptions& o, const std::string& f) 
   if (o.has_lift_height()) s.lift_height_m = in_range(o.lift_height(), 0.0, 1.0, f + ".lift_height");
   if (o.has_shake_translation()) s.shake_translation_m = in_range(o.shake_translation(), 0.0, 0.1, f + ".shake_translation");
   if (o.has_shake_rotation()) s.shake_rotation_rad = in_range(o.shake_rotation(), 0.0, 1.0, f + ".shake_rotation");
-  if (o.has_shake_frequency()) s.shake_frequency_hz = in_range(o.shake_frequency(), 0.1, 20.0, f + ".shake_frequency");
+  if (o.has_shake_frequency()) {
+    const double hz = in_range(o.shake_frequency(), 0.1, 20.0, f + ".shake_frequency");
+    s.shake_frequencies_hz = {hz, hz, hz};  // one frequency on all three axes
+  }
   if (o.has_max_translation()) s.max_translation_m = in_range(o.max_translation(), kTiny, 1.0, f + ".max_translation");
   if (o.has_max_rotation()) s.max_rotation_rad = in_range(o.max_rotation(), kTiny, 3.2, f + ".max_rotation");
   if (o.has_gravity_test()) s.run_gravity_test = o.gravity_test();

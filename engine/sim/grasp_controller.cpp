@@ -10,8 +10,6 @@
 namespace frogger {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
   Eigen::Matrix3d S;
   S << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
@@ -73,16 +71,21 @@ GraspController::GraspController(const SimScene& scene)
   I_body_ = Eigen::Vector3d(model_.body_inertia[3 * object], model_.body_inertia[3 * object + 1],
                             model_.body_inertia[3 * object + 2])
                 .asDiagonal();
-  const double mu = options_.friction_coefficient;
+  const double mu = options_.controller_friction_coefficient;
   parameters_.friction_coefficient = mu;
   parameters_.pyramid_edges = options_.controller_pyramid_edges;
+  // The paper's rule: 1 N per fingertip, 0.25 N for an object of at most 10 g; optionally at
+  // least a multiple of each fingertip's share of the weight carried by friction.
+  const double f_rule = mass_ <= options_.controller_light_object_mass_kg ? options_.controller_light_min_normal_force_n
+                                                                          : options_.controller_min_normal_force_n;
   parameters_.min_normal_force =
-      std::max(options_.controller_min_normal_force_floor_n,
-               options_.controller_min_normal_force_load_factor * mass_ * options_.gravity / (mu * nc_));
+      std::max(f_rule, options_.controller_min_normal_force_load_factor * mass_ * options_.gravity / (mu * nc_));
   parameters_.torque_limit = options_.joint_torque_limit;
-  // L: the object's radius of gyration about its centre of mass, sqrt(tr I / 2m) (0.77 r for a
-  // ball of radius r): torque residuals / L weigh like force residuals.
-  parameters_.torque_length = std::max(std::sqrt(I_body_.trace() / (2.0 * mass_)), 1e-3);
+  // L: as given, or the object's radius of gyration about its centre of mass, sqrt(tr I / 2m)
+  // (0.77 r for a ball of radius r): torque residuals / L weigh like force residuals.
+  parameters_.torque_length = options_.controller_torque_weight_length_m > 0.0
+                                  ? options_.controller_torque_weight_length_m
+                                  : std::max(std::sqrt(I_body_.trace() / (2.0 * mass_)), 1e-3);
   parameters_.regularization = options_.controller_regularization;
   parameters_.slack_penalty = options_.controller_torque_slack_penalty;
 
@@ -191,12 +194,11 @@ void GraspController::control(mjData& data, const Eigen::Vector3d& g_W, bool han
   body_velocity(model_, data, scene_.palm_body(), omega_P, v_P);
   const Eigen::Vector3d v_Ocm = v_O + omega_O.cross(p_WOcm - X_WO.translation());
   const Eigen::Vector3d v_des = v_P + omega_P.cross(p_WOcm - X_WP.translation());
-  const double omega_n = 2.0 * kPi * options_.controller_pose_frequency_hz;
-  const double kp = omega_n * omega_n, kd = 2.0 * options_.controller_pose_damping_ratio * omega_n;
   const Eigen::Matrix3d R_WI = body_rotation(data.ximat + 9 * object);
   const Eigen::Matrix3d I_W = R_WI * I_body_ * R_WI.transpose();
-  w_des_.head<3>() = -mass_ * g_W + mass_ * (kp * e_p + kd * (v_des - v_Ocm));
-  w_des_.tail<3>() = I_W * (kp * e_R + kd * (omega_P - omega_O));
+  w_des_.head<3>() = -mass_ * g_W + options_.controller_position_stiffness * e_p +
+                     options_.controller_position_damping * (v_des - v_Ocm);
+  w_des_.tail<3>() = options_.controller_rotation_stiffness * e_R + options_.controller_rotation_damping * (omega_P - omega_O);
   if (options_.controller_base_acceleration_feedforward) {
     // The desired pose moves rigidly with the base: its acceleration at the centre of mass.
     const Eigen::Vector3d r = p_WOcm - p_WB;

@@ -13,14 +13,14 @@
 //   u − J_cᵀ (J_c J_cᵀ + λ² I)⁻¹ J_c u (symmetric, so N = Nᵀ).
 // - τ_g: quasi-static gravity compensation of the hand links the fingers move, −Σ_b J_bᵀ m_b g
 //   (mj_jacBodyCom at each link's centre of mass); zero when gravity does not act on them.
-// - f* from GraspForceQp: min ‖S(G f − w_des)‖² within the friction pyramid (μ of the scene),
-//   f_n ≥ f_min, |τ| ≤ joint_torque_limit. G maps the contact forces to the wrench on the object
-//   about its centre of mass, in the world frame.
-// - w_des (world frame, about the centre of mass) = −m g + [m (ω² e_p + 2ζω ė_p);
-//   I_W (ω² e_R + 2ζω ė_R)]: e_p the centre of mass error, e_R = log(R_des R_WOᵀ) (world
-//   rotation vector), ė from MuJoCo's velocities (mj_objectVelocity) of the object and of the
-//   palm: the desired pose moves with the palm, so the desired velocity is that of the palm's
-//   frame at the object's centre of mass.
+// - f* from GraspForceQp: min ‖S(G f − w_des)‖² within the friction pyramid
+//   (SimOptions::controller_friction_coefficient), f_n ≥ f_min, |τ| ≤ joint_torque_limit. G maps
+//   the contact forces to the wrench on the object about its centre of mass, in the world frame.
+// - w_des (world frame, about the centre of mass) = −m g + [K_p e_p + K_d ė_p; K_R e_R + D_R ė_R]
+//   (SimOptions::controller_position_* / controller_rotation_*, the paper's 50 and 5): e_p the
+//   centre of mass error, e_R = log(R_des R_WOᵀ) (world rotation vector), ė from MuJoCo's
+//   velocities (mj_objectVelocity) of the object and of the palm: the desired pose moves with
+//   the palm, so the desired velocity is that of the palm's frame at the object's centre of mass.
 // - Base-acceleration feed-forward (SimOptions::controller_base_acceleration_feedforward): the
 //   desired pose moves rigidly with the hand base, whose acceleration (a_B, α) the trajectory
 //   gives (set_base_acceleration). The hand joints get the inverse dynamics of the fingers at

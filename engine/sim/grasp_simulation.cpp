@@ -7,6 +7,7 @@
 #include <functional>
 #include <random>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <memory>
@@ -199,6 +200,7 @@ class Episode {
   }
 
   Eigen::Isometry3d object_in_palm() const { return scene_.palm_pose(*data_).inverse() * scene_.object_pose(*data_); }
+  Eigen::Matrix3d palm_rotation() const { return scene_.palm_pose(*data_).linear(); }
   /// The object's centre of mass in the world (not its body frame, the mesh's origin, which
   /// for a scan can lie far from the object: turning about the COM would read as a drift).
   Eigen::Vector3d object_position() const { return scene_.object_pose(*data_) * p_OCom_; }
@@ -247,8 +249,11 @@ ShakyPickupResult shaky_pickup(const SimScene& scene, const SimulationStop& shou
   bool failed = false;
   const auto monitor = [&] {
     const Eigen::Isometry3d X_PO = episode.object_in_palm();
-    // The centre of mass's motion in the palm frame.
-    const double translation = (X_PO * episode.p_OCom() - X_PO_ref * episode.p_OCom()).norm();
+    // The centre of mass's deviation from where the palm carries it (world frame), and the
+    // object's rotation relative to the palm.
+    const Eigen::Vector3d deviation =
+        episode.palm_rotation() * (X_PO * episode.p_OCom() - X_PO_ref * episode.p_OCom());
+    const double translation = o.max_translation_vertical_only ? std::abs(deviation.z()) : deviation.norm();
     const double rotation = rotation_angle(X_PO_ref.linear().transpose() * X_PO.linear());
     result.max_translation_m = std::max(result.max_translation_m, translation);
     result.max_rotation_rad = std::max(result.max_rotation_rad, rotation);
@@ -269,36 +274,51 @@ ShakyPickupResult shaky_pickup(const SimScene& scene, const SimulationStop& shou
   std::array<double, 6> phases{};
   for (double& p : phases) p = uniform(rng);
 
+  // The base's offset at time t after the lift began: the lift profile plus the shake, which
+  // runs from shake_start_s for shake_time_s, fading in and out over shake_fade_s.
+  const double lift = o.lift_height_m;
+  const double shake_end = o.shake_start_s + o.shake_time_s;
+  const auto shake_on = [&](double t) { return o.shake_time_s > 0.0 && t >= o.shake_start_s && t < shake_end; };
+  const auto base_offset = [&](double t) {
+    Eigen::Vector3d dp(0, 0, lift * smooth_step(t / o.lift_time_s)), dtheta = zero;
+    if (shake_on(t)) {
+      const double ts = t - o.shake_start_s;
+      const double fade = o.shake_fade_s > 0.0
+                              ? smooth_step(ts / o.shake_fade_s) * smooth_step((shake_end - t) / o.shake_fade_s)
+                              : 1.0;
+      for (int k = 0; k < 3; ++k) {
+        const double w = 2.0 * kPi * o.shake_frequencies_hz[static_cast<size_t>(k)];
+        dp[k] += fade * o.shake_translation_m * std::sin(w * ts + phases[static_cast<size_t>(k)]);
+        dtheta[k] = fade * o.shake_rotation_rad * std::sin(w * ts + phases[static_cast<size_t>(k + 3)]);
+      }
+    }
+    episode.set_base_offset(dp, dtheta);
+  };
+
   struct Phase {
     const char* name;
     double duration;
-    std::function<void(double)> before;
+    double lift_offset;  // time since the lift began at the phase's start (< 0: before the lift)
   };
-  const double lift = o.lift_height_m;
-  const double omega = 2.0 * kPi * o.shake_frequency_hz;
-  const double period = 1.0 / o.shake_frequency_hz;
+  // The hold lasts at least until the shake has ended.
+  const double hold = std::max(o.hold_time_s, shake_end - o.lift_time_s);
   const std::vector<Phase> phases_list = {
-      {"gravity", o.gravity_ramp_s, [&](double t) { episode.set_gravity(smooth_step(t / o.gravity_ramp_s) * down); }},
-      {"lift", o.lift_time_s,
-       [&](double t) {
-         episode.set_gravity(down);
-         episode.set_base_offset(Eigen::Vector3d(0, 0, lift * smooth_step(t / o.lift_time_s)), zero);
-       }},
-      {"hold", o.hold_time_s, [&](double) { episode.set_base_offset(Eigen::Vector3d(0, 0, lift), zero); }},
-      {"shake", o.shake_time_s,
-       [&](double t) {
-         const double fade = smooth_step(t / period);
-         Eigen::Vector3d dp(0, 0, lift), dtheta;
-         for (int k = 0; k < 3; ++k) {
-           dp[k] += fade * o.shake_translation_m * std::sin(omega * t + phases[static_cast<size_t>(k)]);
-           dtheta[k] = fade * o.shake_rotation_rad * std::sin(omega * t + phases[static_cast<size_t>(k + 3)]);
-         }
-         episode.set_base_offset(dp, dtheta);
-       }},
-  };
+      {"gravity", o.gravity_ramp_s, -1.0}, {"rest", o.rest_time_s, -1.0}, {"lift", o.lift_time_s, 0.0},
+      {"hold", hold, o.lift_time_s}};
   for (const Phase& p : phases_list) {
+    const auto before = [&](double t) {
+      if (std::string_view(p.name) == "gravity") {
+        episode.set_gravity(smooth_step(t / o.gravity_ramp_s) * down);
+        return;
+      }
+      episode.set_gravity(down);
+      if (p.lift_offset < 0.0) return;
+      const double t_lift = p.lift_offset + t;
+      phase = shake_on(t_lift) ? std::string(p.name) + "+shake" : std::string(p.name);
+      base_offset(t_lift);
+    };
     phase = p.name;
-    if (!episode.run(p.duration, p.before, monitor)) {
+    if (!episode.run(p.duration, before, monitor)) {
       result.failed_phase = "unstable";
       result.failure_time_s = episode.time();
       failed = true;

@@ -2,10 +2,12 @@
 // The physics check of one grasp (method.md §9, "pick success"), with the hand held by the
 // controller SimOptions::pickup_controller selects (the paper's grasp controller by default,
 // or the servo squeeze) in both tests:
-//   shaky pickup (the paper): squeeze (servo) or force ramp (grasp controller) and settle with
-//     gravity off, then gravity on, lift, hold
-//     and shake the hand base (sinusoids along and about x, y, z); success when the object
-//     never moves relative to the palm beyond SimOptions::max_translation_m / max_rotation_rad;
+//   shaky pickup (the paper's protocol): squeeze (servo) or force ramp (grasp controller) and
+//     settle with gravity off, then gravity on, rest, lift and hold the hand base, shaken
+//     (sinusoids along x, y, z, optionally about them) from SimOptions::shake_start_s into the
+//     lift for shake_time_s; success when the object never moves relative to where the palm
+//     carries it beyond SimOptions::max_translation_m (vertically, by default) /
+//     max_rotation_rad;
 //   six-gravity test (BODex): six episodes, each squeeze and settle, then gravity along ±x, ±y,
 //     ±z with the base held still; an episode succeeds when the object stays within
 //     SimOptions::gravity_test_max_drift_m; the test succeeds when all six do.
@@ -24,10 +26,11 @@ namespace frogger {
 
 struct ShakyPickupResult {
   bool success = false;
-  double max_translation_m = 0.0;  ///< largest object motion relative to the palm
+  double max_translation_m = 0.0;  ///< largest deviation measured as the threshold is (m)
   double max_rotation_rad = 0.0;
-  /// "" on success, else the phase in which a threshold was crossed ("gravity", "lift",
-  /// "hold", "shake") or "unstable" when MuJoCo diverged.
+  /// "" on success, else the phase in which a threshold was crossed ("gravity", "rest",
+  /// "lift", "hold", with "+shake" while the shake is on: "lift+shake") or "unstable" when
+  /// MuJoCo diverged.
   std::string failed_phase;
   double failure_time_s = 0.0;  ///< simulated time of the failure (s)
 };

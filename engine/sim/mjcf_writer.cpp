@@ -15,7 +15,8 @@ namespace frogger {
 namespace {
 
 // Collision classes (MuJoCo collides a pair when contype of one & conaffinity of the other):
-// robot–robot and robot–object yes, object–table yes, robot–table no.
+// robot–robot and robot–object yes, object–table when SimOptions::object_table_contact,
+// robot–table no.
 constexpr int kRobotType = 1, kRobotAffinity = 1;
 constexpr int kObjectType = 2, kObjectAffinity = 1;
 constexpr int kTableType = 4, kTableAffinity = 2;
@@ -93,24 +94,26 @@ class MjcfBuilder {
     xml_ << "  <size njmax=\"2000\" nconmax=\"500\"/>\n";
     xml_ << "  <visual><global offwidth=\"" << spec_.offscreen_width << "\" offheight=\"" << spec_.offscreen_height
          << "\"/><quality shadowsize=\"2048\"/></visual>\n";
-    const std::string friction = numbers({o.friction_coefficient, o.torsional_friction_m, 0.0001});
+    // Friction and contact stiffness of every geom (both sides of a contact have the same).
+    const std::string surface = "friction=\"" + numbers({o.friction_coefficient, o.torsional_friction_m, 0.0001}) +
+                                "\" solref=\"" + numbers({o.contact_time_constant_s, 1.0}) + "\"";
     xml_ << "  <default>\n"
          << "    <default class=\"robot\"><geom contype=\"" << kRobotType << "\" conaffinity=\"" << kRobotAffinity
-         << "\" condim=\"" << o.contact_dimension << "\" friction=\"" << friction << "\" density=\"" << o.link_density
+         << "\" condim=\"" << o.contact_dimension << "\" " << surface << " density=\"" << o.link_density
          << "\" rgba=\"0.55 0.6 0.7 1\"/>\n"
          << "      <joint damping=\"" << o.joint_damping << "\" armature=\"" << o.joint_armature
          << "\" limited=\"true\"/></default>\n"
          << "    <default class=\"object\"><geom contype=\"" << kObjectType << "\" conaffinity=\"" << kObjectAffinity
-         << "\" condim=\"" << o.contact_dimension << "\" friction=\"" << friction
-         << "\" rgba=\"0.95 0.55 0.2 1\"/></default>\n"
+         << "\" condim=\"" << o.contact_dimension << "\" " << surface
+         << " rgba=\"0.95 0.55 0.2 1\"/></default>\n"
          << "  </default>\n";
     write_assets();
     xml_ << "  <worldbody>\n";
     xml_ << "    <light directional=\"true\" pos=\"0 0 3\" dir=\"0 0 -1\" diffuse=\"0.6 0.6 0.6\"/>\n";
     if (spec_.table) {
       xml_ << "    <geom name=\"" << kSimTableGeom << "\" type=\"plane\" size=\"2 2 0.1\" contype=\"" << kTableType
-           << "\" conaffinity=\"" << kTableAffinity << "\" condim=\"3\" friction=\"" << friction
-           << "\" rgba=\"0.8 0.8 0.8 1\"/>\n";
+           << "\" conaffinity=\"" << (o.object_table_contact ? kTableAffinity : 0) << "\" condim=\"3\" " << surface
+           << " rgba=\"0.8 0.8 0.8 1\"/>\n";
     }
     write_robot();
     write_object();
@@ -220,16 +223,25 @@ class MjcfBuilder {
   void write_object() {
     const ObjectModel& object = *spec_.object;
     const MassProperties& mp = object.mass_properties();
-    const double volume = std::abs(mp.volume);
-    require(volume > 0.0 && std::isfinite(volume), "SimSceneSpec.object: '" + object.name() + "' has no volume");
-    const double mass = volume * spec_.options.object_density;
-    // The inertia scales with the mass at fixed shape.
-    const Eigen::Matrix3d I = mp.mass > 0.0 ? Eigen::Matrix3d(mp.inertia * (mass / mp.mass))
-                                            : Eigen::Matrix3d(Eigen::Matrix3d::Identity() * mass * 1e-4);
+    double mass = 0.0;
+    Eigen::Matrix3d I;
+    Eigen::Vector3d com = mp.center_of_mass;
+    if (spec_.object_inertial) {
+      mass = spec_.object_inertial->mass;
+      I = spec_.object_inertial->I_Cm;
+      com = spec_.object_inertial->p_OCm;
+    } else {
+      const double volume = std::abs(mp.volume);
+      require(volume > 0.0 && std::isfinite(volume), "SimSceneSpec.object: '" + object.name() + "' has no volume");
+      mass = volume * spec_.options.object_density;
+      // The inertia scales with the mass at fixed shape.
+      I = mp.mass > 0.0 ? Eigen::Matrix3d(mp.inertia * (mass / mp.mass))
+                        : Eigen::Matrix3d(Eigen::Matrix3d::Identity() * mass * 1e-4);
+    }
     xml_ << "    <body name=\"" << kSimObjectBody << "\" childclass=\"object\" "
          << pose_attributes(spec_.X_WO.translation(), spec_.X_WO.linear()) << ">\n"
          << "      <freejoint name=\"frogger_object_free\"/>\n"
-         << "      <inertial pos=\"" << numbers({mp.center_of_mass.x(), mp.center_of_mass.y(), mp.center_of_mass.z()})
+         << "      <inertial pos=\"" << numbers({com.x(), com.y(), com.z()})
          << "\" mass=\"" << mass << "\" fullinertia=\""
          << numbers({I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)}) << "\"/>\n";
     if (const Primitive* p = object.primitive()) {

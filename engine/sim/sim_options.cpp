@@ -46,6 +46,9 @@ void validate_sim_options(const SimOptions& o) {
           "SimOptions.contact_dimension: must be 1, 3, 4 or 6 (got " + std::to_string(o.contact_dimension) + ")");
   require_non_negative(o.torsional_friction_m, "torsional_friction_m");
   require(std::isfinite(o.impratio) && o.impratio >= 1.0, "SimOptions.impratio: must be finite and >= 1");
+  require_positive(o.contact_time_constant_s, "contact_time_constant_s");
+  require(o.contact_time_constant_s >= 2.0 * o.timestep_s - 1e-12,
+          "SimOptions.contact_time_constant_s: must be >= 2 timestep_s (MuJoCo's stability limit)");
   require_positive(o.object_density, "object_density");
   require_positive(o.link_density, "link_density");
   require_positive(o.joint_stiffness, "joint_stiffness");
@@ -56,12 +59,16 @@ void validate_sim_options(const SimOptions& o) {
   require(o.controller_pyramid_edges >= 3 && o.controller_pyramid_edges <= 16,
           "SimOptions.controller_pyramid_edges: must be in [3, 16] (got " + std::to_string(o.controller_pyramid_edges) +
               ")");
+  require_positive(o.controller_friction_coefficient, "controller_friction_coefficient");
+  require_non_negative(o.controller_min_normal_force_n, "controller_min_normal_force_n");
+  require_non_negative(o.controller_light_min_normal_force_n, "controller_light_min_normal_force_n");
+  require_non_negative(o.controller_light_object_mass_kg, "controller_light_object_mass_kg");
   require_non_negative(o.controller_min_normal_force_load_factor, "controller_min_normal_force_load_factor");
-  require_non_negative(o.controller_min_normal_force_floor_n, "controller_min_normal_force_floor_n");
-  require_positive(o.controller_pose_frequency_hz, "controller_pose_frequency_hz");
-  require(o.controller_pose_frequency_hz * o.timestep_s <= 0.1,
-          "SimOptions.controller_pose_frequency_hz: must be <= 0.1 / timestep_s (ten steps per period)");
-  require_non_negative(o.controller_pose_damping_ratio, "controller_pose_damping_ratio");
+  require_non_negative(o.controller_position_stiffness, "controller_position_stiffness");
+  require_non_negative(o.controller_position_damping, "controller_position_damping");
+  require_non_negative(o.controller_rotation_stiffness, "controller_rotation_stiffness");
+  require_non_negative(o.controller_rotation_damping, "controller_rotation_damping");
+  require_non_negative(o.controller_torque_weight_length_m, "controller_torque_weight_length_m");
   require_non_negative(o.controller_null_stiffness, "controller_null_stiffness");
   require_non_negative(o.controller_null_damping, "controller_null_damping");
   require_positive(o.controller_pinv_damping_m, "controller_pinv_damping_m");
@@ -76,16 +83,19 @@ void validate_sim_options(const SimOptions& o) {
   require_non_negative(o.lift_height_m, "lift_height_m");
   require_positive(o.lift_time_s, "lift_time_s");
   require_non_negative(o.hold_time_s, "hold_time_s");
+  require_non_negative(o.rest_time_s, "rest_time_s");
   require_non_negative(o.shake_translation_m, "shake_translation_m");
   require_non_negative(o.shake_rotation_rad, "shake_rotation_rad");
-  require_positive(o.shake_frequency_hz, "shake_frequency_hz");
+  for (double f : o.shake_frequencies_hz) require_positive(f, "shake_frequencies_hz");
+  require_non_negative(o.shake_start_s, "shake_start_s");
   require_non_negative(o.shake_time_s, "shake_time_s");
+  require_non_negative(o.shake_fade_s, "shake_fade_s");
   require_positive(o.max_translation_m, "max_translation_m");
   require_positive(o.max_rotation_rad, "max_rotation_rad");
   require_positive(o.gravity_test_time_s, "gravity_test_time_s");
   require_positive(o.gravity_test_max_drift_m, "gravity_test_max_drift_m");
-  const double total = o.squeeze_time_s + o.settle_time_s + o.gravity_ramp_s + o.lift_time_s + o.hold_time_s +
-                       o.shake_time_s + 6.0 * o.gravity_test_time_s;
+  const double total = o.squeeze_time_s + o.settle_time_s + o.gravity_ramp_s + o.rest_time_s + o.lift_time_s +
+                       o.hold_time_s + o.shake_start_s + o.shake_time_s + 6.0 * o.gravity_test_time_s;
   require(total <= 600.0, "SimOptions: the phases add up to more than 600 s of simulated time");
 }
 

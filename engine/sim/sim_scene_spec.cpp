@@ -1,7 +1,10 @@
 #include "sim/sim_scene_spec.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
+
+#include <Eigen/Eigenvalues>
 
 #include "common/error.hpp"
 
@@ -42,6 +45,17 @@ void validate_sim_scene_spec(const SimSceneSpec& spec) {
   require(primitive || !spec.object_geometry.pieces.empty(), "SimSceneSpec.object_geometry: no convex piece");
   for (const auto& piece : spec.object_geometry.pieces) {
     require(piece.size() >= 4, "SimSceneSpec.object_geometry: a convex piece has fewer than 4 vertices");
+  }
+  if (spec.object_inertial) {
+    const ObjectInertial& in = *spec.object_inertial;
+    require(std::isfinite(in.mass) && in.mass > 0.0, "SimSceneSpec.object_inertial.mass: must be finite and > 0");
+    require(in.p_OCm.allFinite(), "SimSceneSpec.object_inertial.p_OCm: non-finite entry");
+    require(in.I_Cm.allFinite() && (in.I_Cm - in.I_Cm.transpose()).norm() <= 1e-12 * (1.0 + in.I_Cm.norm()),
+            "SimSceneSpec.object_inertial.I_Cm: not a finite symmetric matrix");
+    const Eigen::Vector3d principal = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(in.I_Cm).eigenvalues();
+    const double slack = 1e-9 * principal.maxCoeff();
+    require(principal.minCoeff() > 0.0 && principal[0] + principal[1] + slack >= principal[2],
+            "SimSceneSpec.object_inertial.I_Cm: not positive definite or violates the triangle inequality");
   }
   require(spec.offscreen_width >= 16 && spec.offscreen_width <= 8192 && spec.offscreen_height >= 16 &&
               spec.offscreen_height <= 8192,

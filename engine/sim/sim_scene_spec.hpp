@@ -8,6 +8,7 @@
 // to a kinematic (mocap) target. Every other joint is a position servo.
 
 #include <memory>
+#include <optional>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -19,6 +20,15 @@
 
 namespace frogger {
 
+/// The object's mass properties as a simulation is to use them, in place of its mesh's at
+/// SimOptions::object_density (a replay of another simulator's object: the paper's Drake
+/// scene put the centre of mass at the mesh origin).
+struct ObjectInertial {
+  double mass = 0.0;                                    ///< kg, > 0
+  Eigen::Vector3d p_OCm = Eigen::Vector3d::Zero();      ///< centre of mass in the object frame
+  Eigen::Matrix3d I_Cm = Eigen::Matrix3d::Zero();       ///< about the centre of mass, object axes
+};
+
 struct SimSceneSpec {
   RobotModelPtr robot;
   std::shared_ptr<const ObjectModel> object;
@@ -29,6 +39,8 @@ struct SimSceneSpec {
   Eigen::Matrix3d R_ref = Eigen::Matrix3d::Identity();
   /// The plane z = 0 supports the object (arm setting); the robot does not collide with it.
   bool table = false;
+  /// Overrides the mass properties from the mesh (and SimOptions::object_density) when set.
+  std::optional<ObjectInertial> object_inertial;
   SimOptions options;
   /// Size of the offscreen framebuffer a renderer may use (pixels).
   int offscreen_width = 640;

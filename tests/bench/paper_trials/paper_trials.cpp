@@ -93,6 +93,21 @@ PaperMethod read_method(const std::string& name, const json& m, const std::strin
   method.lower_O = point(field(obj, "lb_O", obj_where), obj_where + ".lb_O");
   method.upper_O = point(field(obj, "ub_O", obj_where), obj_where + ".ub_O");
   method.mass = number(field(obj, "mass", obj_where), obj_where + ".mass");
+  require(std::isfinite(method.mass) && method.mass > 0.0, obj_where + ".mass: must be finite and > 0");
+  {
+    const std::string at = obj_where + ".inertia";
+    const json& rows = field(obj, "inertia", obj_where);
+    require(rows.is_array() && rows.size() == 3, at + ": must be a 3x3 array");
+    for (size_t r = 0; r < 3; ++r) {
+      require(rows[r].is_array() && rows[r].size() == 3, at + ": must be a 3x3 array");
+      for (size_t c = 0; c < 3; ++c) {
+        method.inertia(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) =
+            number(rows[r][c], at + "[" + std::to_string(r) + "][" + std::to_string(c) + "]");
+      }
+    }
+    require(method.inertia.allFinite() && (method.inertia - method.inertia.transpose()).norm() <= 1e-9 * method.inertia.norm(),
+            at + ": not a finite symmetric matrix");
+  }
   if (settings.contains("opt_settings") && settings.at("opt_settings").contains("tol_surf")) {
     method.surface_tolerance = number(settings.at("opt_settings").at("tol_surf"), where + ".settings.opt_settings.tol_surf");
   }

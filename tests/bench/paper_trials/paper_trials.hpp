@@ -3,7 +3,7 @@
 // each method ("frogger", "wu") 20 refined grasps q* of fr3 + Allegro (23 values: the 7 arm joints,
 // then index, middle, ring, thumb — the order of our fr3_allegro_rh coordinates), raw l*
 // (m·l* = nc·ns·l*), the outcome of their Drake shaky pickup (null: no grasp found in time) and
-// their settings (μ, l̄, d_min, d_pen, the object pose X_WO, bounding box and mass).
+// their settings (μ, l̄, d_min, d_pen, the object pose X_WO, bounding box, mass and inertia).
 //
 // Used by frogger-paper-trials (our validator and pickup on their grasps) and by the fingertip
 // model's regression test. The files are reference data, never part of the project.
@@ -49,6 +49,9 @@ struct PaperMethod {
   Eigen::Vector3d lower_O = Eigen::Vector3d::Zero();  ///< lb_O: their mesh's bounding box (m)
   Eigen::Vector3d upper_O = Eigen::Vector3d::Zero();
   double mass = 0.0;  ///< their object mass (kg)
+  /// Their object inertia (kg m², about their mesh's centre of mass, object axes). Their Drake
+  /// scene gave the object body this inertia with the centre of mass at the mesh origin.
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
   std::vector<PaperGrasp> grasps;
 };
 

@@ -5,13 +5,16 @@
 //                        [--objects 003_cracker_box,011_banana] [--methods frogger,wu]
 //                        [--robot fr3_allegro_rh] [--threads 2] [--json out.jsonl]
 //                        [--no-simulate] [--gravity-test] [--sim-seed 0]
+//                        [--pickup-controller grasp_controller|servo_squeeze] [--our-mass-properties]
+//                        [--first-grasps N]
 //
 // For each object: our mesh (<name>_clean.obj when present), the object at their X_WO (lifted
 // onto the table when our mesh reaches below it there), their μ, l̄, d_min and d_pen; each of
 // their q* is checked by GraspValidator (surface, joint limits, collision, m·l*), and each
 // converged one (their pick_success not null) is simulated with simulate_grasp: SimOptions at
-// their defaults but for the friction coefficient (their μ) — the object density is 150 kg/m³
-// as theirs. --json writes one JSON line per grasp as soon as it is done (an interrupted run
+// their defaults (the paper's protocol) but for the controller's μ (their μ), the object with
+// the mass properties their Drake scene gave it (their mass and inertia, the centre of mass at
+// the mesh origin; --our-mass-properties: our mesh's at 150 kg/m³). --json writes one JSON line per grasp as soon as it is done (an interrupted run
 // keeps what it finished) and a summary line at the end; a grasp's or an object's failure is
 // recorded with its reason and the run goes on.
 //
@@ -66,6 +69,9 @@ struct Options {
   bool simulate = true;
   bool gravity_test = false;
   std::uint64_t sim_seed = 0;
+  std::string pickup_controller = "grasp_controller";
+  bool our_mass_properties = false;
+  int first_grasps = 0;  // > 0: only each method's first N trials
 };
 
 std::vector<std::string> split(const std::string& text) {
@@ -186,7 +192,10 @@ void run_object(const Options& o, const RobotModelPtr& robot, const std::string&
     };
     std::vector<Item> items;
     for (size_t r = 0; r < runs.size(); ++r) {
-      for (size_t g = 0; g < runs[r].method->grasps.size(); ++g) items.push_back({r, g});
+      for (size_t g = 0; g < runs[r].method->grasps.size(); ++g) {
+        if (o.first_grasps > 0 && g >= static_cast<size_t>(o.first_grasps)) break;
+        items.push_back({r, g});
+      }
     }
     std::atomic<size_t> next{0};
     const auto worker = [&] {
@@ -237,14 +246,20 @@ void run_object(const Options& o, const RobotModelPtr& robot, const std::string&
 #ifdef FROGGER_WITH_SIM
           if (o.simulate && grasp.converged) {
             SimOptions sim;
-            sim.friction_coefficient = run.method->friction_coefficient;
+            sim.pickup_controller = parse_pickup_controller(o.pickup_controller, "--pickup-controller");
+            sim.controller_friction_coefficient = run.method->friction_coefficient;
             sim.run_gravity_test = o.gravity_test;
             sim.seed = o.sim_seed;
             std::unique_ptr<SimScene> scene;
             {
               const std::lock_guard<std::mutex> lock(compile_mutex);
-              scene = std::make_unique<SimScene>(cli::grasp_scene_spec(robot, object, geometry, run.scene->X_WO(),
-                                                                       grasp.q, Eigen::Matrix3d::Identity(), sim));
+              SimSceneSpec spec = cli::grasp_scene_spec(robot, object, geometry, run.scene->X_WO(), grasp.q,
+                                                        Eigen::Matrix3d::Identity(), sim);
+              if (!o.our_mass_properties) {
+                // Their Drake object: their mass and inertia, the centre of mass at the origin.
+                spec.object_inertial = ObjectInertial{run.method->mass, Eigen::Vector3d::Zero(), run.method->inertia};
+              }
+              scene = std::make_unique<SimScene>(spec);
             }
             const GraspSimulationResult r = simulate_grasp(*scene);
             outcome.simulated = true;
@@ -351,36 +366,39 @@ json print_summary(const std::vector<Tally>& tallies, bool simulated, std::ostre
   if (simulated) {
     out << "\nPickup agreement on their converged grasps (ours: simulate_grasp shaky pickup; theirs: Drake):\n";
     out << std::left << std::setw(22) << "object" << std::setw(9) << "method" << std::right << std::setw(5) << "n"
-        << std::setw(12) << "ours held" << std::setw(13) << "theirs held" << std::setw(8) << "agree" << std::setw(9)
-        << "agree %" << "\n";
-    int all_n = 0, all_agree = 0, all_ours = 0, all_theirs = 0;
+        << std::setw(12) << "both held" << std::setw(14) << "both dropped" << std::setw(11) << "only ours"
+        << std::setw(13) << "only theirs" << std::setw(8) << "agree" << std::setw(9) << "agree %" << "\n";
+    std::array<int, 5> all{};  // n, both held, both dropped, only ours, only theirs
+    const auto row = [&](const std::string& object, const std::string& method, const std::array<int, 5>& c) {
+      out << std::left << std::setw(22) << object << std::setw(9) << method << std::right << std::setw(5) << c[0]
+          << std::setw(12) << c[1] << std::setw(14) << c[2] << std::setw(11) << c[3] << std::setw(13) << c[4]
+          << std::setw(8) << c[1] + c[2] << std::setw(9) << percent(c[1] + c[2], c[0]) << "\n";
+    };
     for (const Tally& t : tallies) {
       if (!t.error.empty()) continue;
-      int n = 0, ours = 0, theirs_held = 0, agree = 0;
+      std::array<int, 5> c{};
       for (const GraspOutcome& g : t.grasps) {
         if (!g.converged || !g.simulated) continue;
-        ++n;
-        ours += g.our_held;
-        theirs_held += g.their_held;
-        agree += g.our_held == g.their_held;
+        ++c[0];
+        c[1] += g.our_held && g.their_held;
+        c[2] += !g.our_held && !g.their_held;
+        c[3] += g.our_held && !g.their_held;
+        c[4] += !g.our_held && g.their_held;
       }
-      all_n += n;
-      all_agree += agree;
-      all_ours += ours;
-      all_theirs += theirs_held;
-      out << std::left << std::setw(22) << t.object << std::setw(9) << t.method << std::right << std::setw(5) << n
-          << std::setw(12) << ours << std::setw(13) << theirs_held << std::setw(8) << agree << std::setw(9)
-          << percent(agree, n) << "\n";
+      for (size_t k = 0; k < 5; ++k) all[k] += c[k];
+      row(t.object, t.method, c);
       agreement.push_back({{"object", t.object},
                            {"method", t.method},
-                           {"simulated", n},
-                           {"ours_held", ours},
-                           {"theirs_held", theirs_held},
-                           {"agree", agree}});
+                           {"simulated", c[0]},
+                           {"both_held", c[1]},
+                           {"both_dropped", c[2]},
+                           {"only_ours_held", c[3]},
+                           {"only_theirs_held", c[4]},
+                           {"ours_held", c[1] + c[3]},
+                           {"theirs_held", c[1] + c[4]},
+                           {"agree", c[1] + c[2]}});
     }
-    out << std::left << std::setw(31) << "overall" << std::right << std::setw(5) << all_n << std::setw(12) << all_ours
-        << std::setw(13) << all_theirs << std::setw(8) << all_agree << std::setw(9) << percent(all_agree, all_n)
-        << "\n";
+    row("overall", "", all);
   }
   return {{"summary", {{"validator", summary}, {"agreement", agreement}}}};
 }
@@ -437,6 +455,14 @@ int main(int argc, char** argv) {
   app.add_flag("--no-simulate", no_simulate, "Validator only, no pickup");
   app.add_flag("--gravity-test", options.gravity_test, "Also run the six-gravity test (slower)");
   app.add_option("--sim-seed", options.sim_seed, "Seed of the simulated shake phases")->capture_default_str();
+  app.add_option("--first-grasps", options.first_grasps, "Only each method's first N trials per object (0: all)")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
+  app.add_option("--pickup-controller", options.pickup_controller, "grasp_controller or servo_squeeze")
+      ->capture_default_str();
+  app.add_flag("--our-mass-properties", options.our_mass_properties,
+               "Simulate the object with our mesh's mass properties at 150 kg/m^3 (default: theirs, as their "
+               "Drake scene had them: their mass and inertia, centre of mass at the mesh origin)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

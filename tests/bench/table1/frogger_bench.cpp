@@ -323,7 +323,8 @@ int run_bench(const BenchOptions& o) {
 #ifdef FROGGER_WITH_SIM
   SimOptions sim_options;
   sim_options.seed = o.sim_seed;
-  sim_options.friction_coefficient = o.friction_coefficient;
+  // The QP plans with the refinement's μ; the simulator's surfaces keep the paper's scene μ.
+  sim_options.controller_friction_coefficient = o.friction_coefficient;
   sim_options.pickup_controller = parse_pickup_controller(o.pickup_controller, "--pickup-controller");
 #endif
   RefineOptions base_options;

@@ -81,8 +81,9 @@ TEST(GraspSimulation, RefinedSphereGraspHolds) {
   // Pressed at f_min, not pushed in: BODex's bar is 1 mm.
   EXPECT_GT(r.penetration_m, 0.0);
   EXPECT_LT(r.penetration_m, 1e-3);
-  // Shaky pickup 0.3 + 0.3 + 0.2 + 1.0 + 0.5 + 2.0 s, six gravity episodes of 1.6 s.
-  EXPECT_NEAR(r.simulated_time_s, 4.3 + 6 * 1.6, 0.05);
+  // Shaky pickup: close 0.3 + settle 0.3, then the paper's protocol: gravity 0.2 + rest 0.3,
+  // lift 2.0 (shaken from 0.25 s to its end), hold 1.0; six gravity episodes of 1.6 s.
+  EXPECT_NEAR(r.simulated_time_s, 4.1 + 6 * 1.6, 0.05);
 }
 
 TEST(GraspSimulation, ServoSqueezeHoldsTheSphereGrasp) {
@@ -105,7 +106,7 @@ TEST(GraspSimulation, ControllerNeedsTorqueMotors) {
   spec.options.pickup_controller = PickupController::kServoSqueeze;
   const SimScene scene(spec);
   EXPECT_THROW(GraspController{scene}, InputError);
-  spec.options.controller_pose_frequency_hz = 0.0;
+  spec.options.controller_friction_coefficient = 0.0;
   EXPECT_THROW(SimScene{spec}, InputError);
   EXPECT_THROW(parse_pickup_controller("pid", "--pickup-controller"), InputError);
   EXPECT_EQ(parse_pickup_controller("servo_squeeze", "x"), PickupController::kServoSqueeze);
@@ -131,9 +132,62 @@ TEST(GraspSimulation, FingersOffTheObjectFail) {
     EXPECT_EQ(r.fingertips_in_contact, 0);
     EXPECT_EQ(r.penetration_m, 0.0);
     EXPECT_FALSE(r.shaky_pickup.success);
-    EXPECT_EQ(r.shaky_pickup.failed_phase, "gravity");  // falls as soon as gravity acts
+    // Falls as soon as gravity acts: past 7.5 cm before the lift begins.
+    EXPECT_TRUE(r.shaky_pickup.failed_phase == "gravity" || r.shaky_pickup.failed_phase == "rest")
+        << r.shaky_pickup.failed_phase;
+    EXPECT_LT(r.shaky_pickup.failure_time_s, 0.6 + 0.5);
     EXPECT_FALSE(r.gravity_success);
     EXPECT_LE(r.gravity_successes, 1);  // at most the direction that pushes it into the palm
+  }
+}
+
+TEST(GraspSimulation, MinimumNormalForceIsThePapersRule) {
+  const SphereGrasp& g = sphere_grasp();
+  ASSERT_TRUE(g.result.feasible());
+  SimSceneSpec spec = spec_for(g, g.result.q);
+  {
+    const SimScene scene(spec);  // a 40 g sphere: 1 N per fingertip
+    const GraspController controller(scene);
+    EXPECT_GT(controller.object_mass(), 0.01);
+    EXPECT_DOUBLE_EQ(controller.min_normal_force(), 1.0);
+  }
+  spec.options.controller_light_object_mass_kg = 1.0;  // now "very light": 0.25 N
+  {
+    const SimScene scene(spec);
+    EXPECT_DOUBLE_EQ(GraspController(scene).min_normal_force(), 0.25);
+  }
+  spec.options.controller_light_object_mass_kg = 0.01;
+  spec.options.controller_min_normal_force_load_factor = 100.0;  // the load bound wins
+  {
+    const SimScene scene(spec);
+    const GraspController controller(scene);
+    const double share = controller.object_mass() * spec.options.gravity /
+                         (spec.options.controller_friction_coefficient * 4.0);
+    EXPECT_NEAR(controller.min_normal_force(), 100.0 * share, 1e-12);
+  }
+}
+
+TEST(GraspSimulation, FailurePhaseNamesTheShakeWhenItIsOn) {
+  const SphereGrasp& g = sphere_grasp();
+  ASSERT_TRUE(g.result.feasible());
+  // Phases: close and settle 0.6 s, gravity 0.2, rest 0.3; the lift starts at 1.1 s and lasts
+  // 2.0 s, the shake runs from 0.25 s into it to its end, the hold 1.0 s.
+  for (double threshold : {1e-6, 2e-3, 4e-3, 8e-3}) {
+    SCOPED_TRACE(threshold);
+    SimSceneSpec spec = spec_for(g, g.result.q);
+    spec.options.run_gravity_test = false;
+    spec.options.max_translation_m = threshold;  // vertical deviation of the centre of mass
+    spec.options.max_translation_vertical_only = true;
+    const GraspSimulationResult r = simulate_grasp(SimScene(spec));
+    const ShakyPickupResult& p = r.shaky_pickup;
+    if (p.success) {
+      EXPECT_LE(p.max_translation_m, threshold);
+      continue;
+    }
+    EXPECT_GT(p.max_translation_m, threshold);
+    const double t = p.failure_time_s;
+    const char* expected = t <= 0.8 ? "gravity" : t <= 1.1 ? "rest" : t <= 1.35 ? "lift" : t <= 3.1 ? "lift+shake" : "hold";
+    EXPECT_EQ(p.failed_phase, expected) << "at t = " << t;
   }
 }
 

@@ -129,6 +129,55 @@ TEST(SimScene, ObjectHasItsMassAt150KgPerCubicMetre) {
   EXPECT_LT((scene.object_pose(*data).translation() - Eigen::Vector3d(0.3, 0.0, 0.04)).norm(), 1e-12);
 }
 
+TEST(SimScene, GivenMassPropertiesReplaceTheMeshs) {
+  SimSceneSpec spec = sphere_spec(load_builtin_robot("allegro_rh"));
+  spec.object_inertial = ObjectInertial{0.03, Eigen::Vector3d(0.01, -0.02, 0.005),
+                                        Eigen::Vector3d(1e-5, 2e-5, 2.5e-5).asDiagonal()};
+  const SimScene scene(spec);
+  const int body = scene.object_body();
+  EXPECT_NEAR(scene.model().body_mass[body], 0.03, 1e-12);
+  EXPECT_NEAR(scene.model().body_ipos[3 * body + 0], 0.01, 1e-12);
+  EXPECT_NEAR(scene.model().body_ipos[3 * body + 1], -0.02, 1e-12);
+  EXPECT_NEAR(scene.model().body_ipos[3 * body + 2], 0.005, 1e-12);
+  const double trace = scene.model().body_inertia[3 * body] + scene.model().body_inertia[3 * body + 1] +
+                       scene.model().body_inertia[3 * body + 2];
+  EXPECT_NEAR(trace, 5.5e-5, 1e-12);
+  for (const Eigen::Matrix3d& bad : {Eigen::Matrix3d(Eigen::Vector3d(1e-5, 1e-5, 5e-5).asDiagonal()),  // triangle
+                                     Eigen::Matrix3d(Eigen::Vector3d(1e-5, -1e-5, 1e-5).asDiagonal())}) {
+    spec.object_inertial->I_Cm = bad;
+    try {
+      const SimScene rejected(spec);
+      FAIL() << "accepted an impossible inertia";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("SimSceneSpec.object_inertial.I_Cm"), std::string::npos) << e.what();
+    }
+  }
+  spec.object_inertial->I_Cm = Eigen::Matrix3d::Identity() * 1e-5;
+  spec.object_inertial->mass = 0.0;
+  EXPECT_THROW(SimScene{spec}, InputError);
+}
+
+TEST(SimScene, TableSupportsTheObjectOnlyWhenAsked) {
+  SimSceneSpec spec = sphere_spec(load_builtin_robot("fr3_allegro_rh"));
+  ASSERT_TRUE(spec.table);
+  for (bool contact : {false, true}) {
+    SCOPED_TRACE(contact);
+    spec.options.object_table_contact = contact;
+    const SimScene scene(spec);
+    const int table = mj_name2id(&scene.model(), mjOBJ_GEOM, kSimTableGeom);
+    ASSERT_GE(table, 0);
+    // Object geoms have contype 2: they collide with the table iff its conaffinity has bit 2.
+    int object_geom = -1;
+    for (int g = 0; g < scene.model().ngeom; ++g) {
+      if (scene.model().geom_bodyid[g] == scene.object_body()) object_geom = g;
+    }
+    ASSERT_GE(object_geom, 0);
+    const bool collide = (scene.model().geom_contype[object_geom] & scene.model().geom_conaffinity[table]) != 0 ||
+                         (scene.model().geom_contype[table] & scene.model().geom_conaffinity[object_geom]) != 0;
+    EXPECT_EQ(collide, contact);
+  }
+}
+
 TEST(SimScene, BadInputNamesTheField) {
   SimSceneSpec spec = sphere_spec(load_builtin_robot("allegro_rh"));
   spec.q.resize(3);
