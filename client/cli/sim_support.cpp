@@ -129,6 +129,7 @@ nlohmann::json sim_options_json(const SimOptions& o) {
           {"controller_position_damping", o.controller_position_damping},
           {"controller_rotation_stiffness", o.controller_rotation_stiffness},
           {"controller_rotation_damping", o.controller_rotation_damping},
+          {"controller_damp_world_velocity", o.controller_damp_world_velocity},
           {"controller_torque_weight_length_m", o.controller_torque_weight_length_m},
           {"controller_base_acceleration_feedforward", o.controller_base_acceleration_feedforward},
           {"controller_null_stiffness", o.controller_null_stiffness},

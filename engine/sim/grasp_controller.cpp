@@ -196,9 +196,13 @@ void GraspController::control(mjData& data, const Eigen::Vector3d& g_W, bool han
   const Eigen::Vector3d v_des = v_P + omega_P.cross(p_WOcm - X_WP.translation());
   const Eigen::Matrix3d R_WI = body_rotation(data.ximat + 9 * object);
   const Eigen::Matrix3d I_W = R_WI * I_body_ * R_WI.transpose();
-  w_des_.head<3>() = -mass_ * g_W + options_.controller_position_stiffness * e_p +
-                     options_.controller_position_damping * (v_des - v_Ocm);
-  w_des_.tail<3>() = options_.controller_rotation_stiffness * e_R + options_.controller_rotation_damping * (omega_P - omega_O);
+  // Damping of the velocity relative to the palm (ours), or of the world velocity (the paper's
+  // code: it brakes the object against the lift itself).
+  const bool world = options_.controller_damp_world_velocity;
+  const Eigen::Vector3d e_v = world ? Eigen::Vector3d(-v_Ocm) : Eigen::Vector3d(v_des - v_Ocm);
+  const Eigen::Vector3d e_w = world ? Eigen::Vector3d(-omega_O) : Eigen::Vector3d(omega_P - omega_O);
+  w_des_.head<3>() = -mass_ * g_W + options_.controller_position_stiffness * e_p + options_.controller_position_damping * e_v;
+  w_des_.tail<3>() = options_.controller_rotation_stiffness * e_R + options_.controller_rotation_damping * e_w;
   if (options_.controller_base_acceleration_feedforward) {
     // The desired pose moves rigidly with the base: its acceleration at the centre of mass.
     const Eigen::Vector3d r = p_WOcm - p_WB;

@@ -73,6 +73,8 @@ class GraspController {
   /// f_min at ramp 1 (N).
   double min_normal_force() const { return parameters_.min_normal_force; }
   const GraspForceQpResult& last_qp() const { return *last_qp_; }
+  /// w_des of the last control() (world frame, force; torque about the centre of mass), ramped.
+  const Eigen::VectorXd& desired_wrench() const { return w_des_; }
 
  private:
   const SimScene& scene_;

@@ -91,6 +91,10 @@ struct SimOptions {
   double controller_position_damping = 5.0;
   double controller_rotation_stiffness = 50.0;
   double controller_rotation_damping = 5.0;
+  /// The PD damps the object's velocity relative to the palm (false, the error's rate), or its
+  /// world velocity (true, as the paper's code: during the 0.1 m/s lift that asks for a 0.5 N
+  /// push against the lift).
+  bool controller_damp_world_velocity = false;
   /// Weight of torque residuals in the QP: ‖S (G f − w_des)‖², S = diag(1, 1, 1, 1/L, 1/L, 1/L)
   /// with L this length (m); 1: force and torque residuals in N and N m unweighted (the
   /// paper's); 0: L = the object's radius of gyration.

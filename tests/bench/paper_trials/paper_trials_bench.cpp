@@ -6,7 +6,7 @@
 //                        [--robot fr3_allegro_rh] [--threads 2] [--json out.jsonl]
 //                        [--no-simulate] [--gravity-test] [--sim-seed 0]
 //                        [--pickup-controller grasp_controller|servo_squeeze] [--our-mass-properties]
-//                        [--first-grasps N]
+//                        [--first-grasps N] [--damp-world-velocity]
 //
 // For each object: our mesh (<name>_clean.obj when present), the object at their X_WO (lifted
 // onto the table when our mesh reaches below it there), their μ, l̄, d_min and d_pen; each of
@@ -72,6 +72,7 @@ struct Options {
   std::string pickup_controller = "grasp_controller";
   bool our_mass_properties = false;
   int first_grasps = 0;  // > 0: only each method's first N trials
+  bool damp_world_velocity = false;
 };
 
 std::vector<std::string> split(const std::string& text) {
@@ -249,6 +250,7 @@ void run_object(const Options& o, const RobotModelPtr& robot, const std::string&
             sim.pickup_controller = parse_pickup_controller(o.pickup_controller, "--pickup-controller");
             sim.controller_friction_coefficient = run.method->friction_coefficient;
             sim.run_gravity_test = o.gravity_test;
+            sim.controller_damp_world_velocity = o.damp_world_velocity;
             sim.seed = o.sim_seed;
             std::unique_ptr<SimScene> scene;
             {
@@ -460,6 +462,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--pickup-controller", options.pickup_controller, "grasp_controller or servo_squeeze")
       ->capture_default_str();
+  app.add_flag("--damp-world-velocity", options.damp_world_velocity,
+               "The controller damps the object's world velocity, as the paper's code (default: relative to the palm)");
   app.add_flag("--our-mass-properties", options.our_mass_properties,
                "Simulate the object with our mesh's mass properties at 150 kg/m^3 (default: theirs, as their "
                "Drake scene had them: their mass and inertia, centre of mass at the mesh origin)");

@@ -4,7 +4,9 @@
 // null-space PD and no hand gravity, the hand torques must equal MuJoCo's own inverse dynamics
 // (mj_inverse, recursive Newton–Euler with the accelerations: an independent path from the
 // controller's mass matrix row times q̈ plus qfrc_bias) for the base's acceleration and a turning
-// base; with the option off they are zero.
+// base; with the option off they are zero. The pose PD's damping: an object moving with the palm
+// has no error rate (w_des = 0) unless the controller damps the world velocity, as the paper's
+// code (SimOptions::controller_damp_world_velocity): then w_des = −K_d v, −D_R ω.
 
 #include <gtest/gtest.h>
 
@@ -83,6 +85,31 @@ TEST(GraspControllerFeedforward, OffMeansQuasiStatic) {
   controller.set_base_acceleration(Eigen::Vector3d(1.2, -0.8, 2.5), Eigen::Vector3d(6.0, -9.0, 4.0));
   controller.control(*data, Eigen::Vector3d::Zero(), false, 0.0);
   for (int a = 0; a < scene.model().nu; ++a) EXPECT_NEAR(data->ctrl[a], 0.0, 1e-12) << "actuator " << a;
+}
+
+TEST(GraspControllerDamping, RelativeToThePalmOrTheWorld) {
+  for (bool world : {false, true}) {
+    SCOPED_TRACE(world);
+    SimSceneSpec spec = free_hand_spec(false);
+    spec.options.controller_damp_world_velocity = world;
+    const SimScene scene(spec);
+    const mjModel& model = scene.model();
+    MjDataPtr data = scene.make_data();
+    // Base and object translate together (free joints: linear velocity first, world frame).
+    const Eigen::Vector3d v(0.03, -0.1, 0.2);
+    for (int body : {scene.base_body(), scene.object_body()}) {
+      for (int j = 0; j < 3; ++j) data->qvel[model.body_dofadr[body] + j] = v[j];
+    }
+    mj_step1(&model, data.get());
+    GraspController controller(scene);
+    controller.hold_current_pose(*data);
+    controller.control(*data, Eigen::Vector3d::Zero(), false, 1.0);
+    const Eigen::VectorXd& w = controller.desired_wrench();
+    const Eigen::Vector3d expected_force = world ? Eigen::Vector3d(-spec.options.controller_position_damping * v)
+                                                 : Eigen::Vector3d::Zero();
+    EXPECT_LT((w.head<3>() - expected_force).norm(), 1e-9) << w.transpose();
+    EXPECT_LT(w.tail<3>().norm(), 1e-9) << w.transpose();
+  }
 }
 
 }  // namespace
