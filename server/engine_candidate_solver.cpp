@@ -121,6 +121,7 @@ SolveOutcome EngineCandidateSolver::generate_trial(const CandidateJob& job, cons
       run_trial(workspace->refine, sampler, *workspace->sampler, job.seed, stop.flag());
   SolveOutcome outcome;
   fill_refine_result(*job.robot, trial.result, &outcome.result);
+  if (!trial.solves.empty()) outcome.result.mutable_profile()->set_sample_time(trial.solves.back().sample_time_s);
   outcome.solves = static_cast<std::uint32_t>(trial.num_solves);
   return outcome;
 }

@@ -63,6 +63,17 @@ void fill_refine_result(const RobotModel& robot, const RefineResult& refined,
   result->set_lp_failures(static_cast<std::uint32_t>(std::max(0, refined.lp_failures)));
   result->set_solve_time(refined.solve_time_s);
   result->set_validation_time(refined.validation_time_s);
+  result->set_iterations(static_cast<std::uint32_t>(std::max(0, refined.iterations)));
+  v1::SolveProfile* profile = result->mutable_profile();
+  profile->set_constraint_evaluations(static_cast<std::uint32_t>(std::max(0, refined.constraint_evaluations)));
+  const SolveTimings& t = refined.timings;
+  profile->set_setup_time(t.setup_s);
+  profile->set_kinematics_time(t.kinematics_s);
+  profile->set_sdf_time(t.sdf_s);
+  profile->set_metric_time(t.metric_s);
+  profile->set_collision_time(t.collision_s);
+  profile->set_callback_time(t.callbacks_s);
+  profile->set_nlopt_time(t.nlopt_s);
 }
 
 }  // namespace frogger::server

@@ -99,10 +99,29 @@ std::vector<double> collect(const std::vector<TrialResult>& trials, bool feasibl
 }
 
 nlohmann::json summary_json(const std::vector<TrialResult>& trials) {
-  std::vector<double> solve_times;
+  std::vector<double> solve_times, iterations, evaluations, constraint_evaluations;
+  // Means per solve (ms) of each part, so the split adds up.
+  double sample = 0, setup = 0, kinematics = 0, sdf = 0, metric = 0, collision = 0, callbacks = 0, nlopt = 0,
+         slsqp = 0, check = 0;
   for (const TrialResult& trial : trials) {
     solve_times.insert(solve_times.end(), trial.solve_times_s.begin(), trial.solve_times_s.end());
+    for (const SolveRecord& r : trial.solves) {
+      iterations.push_back(r.iterations);
+      evaluations.push_back(r.evaluations);
+      constraint_evaluations.push_back(r.constraint_evaluations);
+      sample += r.sample_time_s;
+      setup += r.timings.setup_s;
+      kinematics += r.timings.kinematics_s;
+      sdf += r.timings.sdf_s;
+      metric += r.timings.metric_s;
+      collision += r.timings.collision_s;
+      callbacks += r.timings.callbacks_s;
+      nlopt += r.timings.nlopt_s;
+      slsqp += r.solve_time_s;
+      check += r.validation_time_s;
+    }
   }
+  const double per_solve_ms = iterations.empty() ? 0.0 : 1e3 / static_cast<double>(iterations.size());
   const auto feasible = std::count_if(trials.begin(), trials.end(), [](const TrialResult& t) { return t.feasible; });
   return {
       {"trials", trials.size()},
@@ -113,15 +132,31 @@ nlohmann::json summary_json(const std::vector<TrialResult>& trials) {
       {"total_time_s",
        quartiles_json(quartiles(collect(trials, false, [](const TrialResult& t) { return t.total_time_s; })))},
       {"time_per_solve_s", quartiles_json(quartiles(solve_times))},
+      {"iterations", quartiles_json(quartiles(iterations))},
+      {"evaluations", quartiles_json(quartiles(evaluations))},
+      {"constraint_evaluations", quartiles_json(quartiles(constraint_evaluations))},
+      {"mean_time_per_solve_ms",
+       {{"sample", sample * per_solve_ms},
+        {"setup", setup * per_solve_ms},
+        {"kinematics", kinematics * per_solve_ms},
+        {"sdf", sdf * per_solve_ms},
+        {"metric", metric * per_solve_ms},
+        {"collision", collision * per_solve_ms},
+        {"callbacks", callbacks * per_solve_ms},
+        {"nlopt", nlopt * per_solve_ms},
+        {"slsqp", slsqp * per_solve_ms},
+        {"check", check * per_solve_ms}}},
       {"l_norm", quartiles_json(quartiles(collect(trials, true, [](const TrialResult& t) {
          return t.result.evaluation.normalized_min_weight;
        })))},
       {"eps", quartiles_json(quartiles(collect(trials, true, [](const TrialResult& t) {
          return t.result.evaluation.epsilon;
        })))},
-      {"statistics", "median and quartiles by linear interpolation (NumPy default); time_per_solve_s "
-                     "over every solve of every trial (SLSQP + check, without sampling); l_norm and eps "
-                     "over feasible trials only"},
+      {"statistics", "median and quartiles by linear interpolation (NumPy default); time_per_solve_s, "
+                     "iterations (SLSQP, objective evaluations with a gradient), evaluations and "
+                     "constraint_evaluations over every solve of every trial (time: SLSQP + check, without "
+                     "sampling); mean_time_per_solve_ms: means over every solve, kinematics + sdf + metric + "
+                     "collision <= callbacks, callbacks + nlopt = slsqp; l_norm and eps over feasible trials only"},
   };
 }
 
@@ -138,6 +173,13 @@ void print_summary_line(const nlohmann::json& summary, std::ostream& out) {
       << " s, median time per solve " << fixed(median("time_per_solve_s"), 4)
       << " s; over feasible trials: median m*l* " << fixed(median("l_norm"), 3) << ", median eps "
       << scientific(median("eps")) << "\n";
+  const nlohmann::json& t = summary["mean_time_per_solve_ms"];
+  const auto ms = [&](const char* key) { return fixed(t[key].get<double>(), 3); };
+  out << "per solve: median iterations " << fixed(median("iterations"), 0) << ", objective evaluations "
+      << fixed(median("evaluations"), 0) << ", constraint evaluations " << fixed(median("constraint_evaluations"), 0)
+      << "; mean ms: sample " << ms("sample") << ", setup " << ms("setup") << ", slsqp " << ms("slsqp")
+      << " (kinematics " << ms("kinematics") << ", sdf " << ms("sdf") << ", lp " << ms("metric") << ", collision "
+      << ms("collision") << ", nlopt " << ms("nlopt") << "), check " << ms("check") << "\n";
 }
 
 RefineMethod parse_method(const std::string& name) {

@@ -75,11 +75,32 @@ nlohmann::json refine_result_json(const RobotModel& robot, const RefineResult& r
   json["nlopt_status_name"] = r.nlopt_status_name;
   json["error_message"] = r.error_message;
   json["evaluations"] = r.evaluations;
+  json["iterations"] = r.iterations;
+  json["constraint_evaluations"] = r.constraint_evaluations;
+  json["timings_s"] = timings_json(r.timings);
   json["point_evaluations"] = r.point_evaluations;
   json["lp_failures"] = r.lp_failures;
   json["solve_time_s"] = number_json(r.solve_time_s);
   json["validation_time_s"] = number_json(r.validation_time_s);
   return json;
+}
+
+nlohmann::json timings_json(const SolveTimings& t) {
+  return {{"setup", number_json(t.setup_s)},         {"kinematics", number_json(t.kinematics_s)},
+          {"sdf", number_json(t.sdf_s)},             {"metric", number_json(t.metric_s)},
+          {"collision", number_json(t.collision_s)}, {"callbacks", number_json(t.callbacks_s)},
+          {"nlopt", number_json(t.nlopt_s)}};
+}
+
+nlohmann::json solve_record_json(const SolveRecord& s) {
+  return {{"iterations", s.iterations},
+          {"evaluations", s.evaluations},
+          {"constraint_evaluations", s.constraint_evaluations},
+          {"feasible", s.feasible},
+          {"sample_time_s", number_json(s.sample_time_s)},
+          {"solve_time_s", number_json(s.solve_time_s)},
+          {"validation_time_s", number_json(s.validation_time_s)},
+          {"timings_s", timings_json(s.timings)}};
 }
 
 nlohmann::json trial_json(const RobotModel& robot, const TrialResult& trial) {
@@ -90,6 +111,9 @@ nlohmann::json trial_json(const RobotModel& robot, const TrialResult& trial) {
   json["total_time_s"] = number_json(trial.total_time_s);
   json["solve_times_s"] = trial.solve_times_s;
   json["sample_times_s"] = trial.sample_times_s;
+  nlohmann::json solves = nlohmann::json::array();
+  for (const SolveRecord& record : trial.solves) solves.push_back(solve_record_json(record));
+  json["solves"] = std::move(solves);
   return json;
 }
 

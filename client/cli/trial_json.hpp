@@ -23,12 +23,21 @@ nlohmann::json quartiles_json(const Quartiles& quartiles);
 /// violations, first violated group and one entry per fingertip (name, p_O, n_O, s).
 nlohmann::json evaluation_json(const RobotModel& robot, const GraspEvaluation& evaluation);
 
-/// One solve: q*, q0, R_ref (rows), base pose X_WB, NLopt status and counters, times, and
-/// evaluation_json() merged in.
+/// A solve's time split (s): setup, kinematics, sdf, metric, collision, callbacks, nlopt.
+nlohmann::json timings_json(const SolveTimings& timings);
+
+/// One solve of a trial: iterations, evaluations, constraint_evaluations, feasible,
+/// sample/solve/validation times and timings_s.
+nlohmann::json solve_record_json(const SolveRecord& record);
+
+/// One solve: q*, q0, R_ref (rows), base pose X_WB, NLopt status and counters (evaluations,
+/// iterations, constraint_evaluations), times (timings_s: the split), and evaluation_json()
+/// merged in.
 nlohmann::json refine_result_json(const RobotModel& robot, const RefineResult& result);
 
 /// One trial: seed (the trial's own, see candidate_seed), feasible, num_solves, total_time_s,
-/// solve_times_s, sample_times_s, and refine_result_json() of its reported solve merged in.
+/// solve_times_s, sample_times_s, solves (solve_record_json() of each), and
+/// refine_result_json() of its reported solve merged in.
 nlohmann::json trial_json(const RobotModel& robot, const TrialResult& trial);
 
 /// An Eigen vector as a JSON array.

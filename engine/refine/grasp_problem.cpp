@@ -67,6 +67,7 @@ void GraspProblem::begin_solve(const Eigen::Matrix3d& R_ref, std::uint64_t hessi
   hessian_rng_.seed(hessian_seed);
   num_point_evaluations_ = 0;
   num_lp_failures_ = 0;
+  timings_ = {};
 }
 
 void GraspProblem::evaluate(const Eigen::Ref<const Eigen::VectorXd>& q) {
@@ -74,13 +75,16 @@ void GraspProblem::evaluate(const Eigen::Ref<const Eigen::VectorXd>& q) {
   q_ = q;
   has_point_ = true;
   ++num_point_evaluations_;
+  lap_start_ = Clock::now();
   evaluate_contacts(q);
   if (is_frogger_) {
     evaluate_min_weight();
   } else {
     evaluate_force_closure();
   }
+  lap(timings_.metric_s);
   evaluate_collisions();
+  lap(timings_.collision_s);
 }
 
 void GraspProblem::evaluate_contacts(const Eigen::Ref<const Eigen::VectorXd>& q) {
@@ -89,6 +93,7 @@ void GraspProblem::evaluate_contacts(const Eigen::Ref<const Eigen::VectorXd>& q)
   const Eigen::Isometry3d& X_OW = scene_->X_OW();
   const Eigen::Matrix3d R_OW = X_OW.linear();
   forward_kinematics(robot, kinematics_, q);
+  lap(timings_.kinematics_s);
 
   const int nc = num_contacts();
   for (int i = 0; i < nc; ++i) {
@@ -98,6 +103,7 @@ void GraspProblem::evaluate_contacts(const Eigen::Ref<const Eigen::VectorXd>& q)
     auto J_OC = contact_kinematics_.J.middleRows<3>(3 * i);
     J_OC.noalias() = R_OW * J_WC_;
     const Eigen::Vector3d p_OC = X_OW * p_WC;
+    lap(timings_.kinematics_s);
     object.query(p_OC, sdf_options_, sdf_);
 
     // Surface equality s(p_i) = 0 with the true gradient of the distance.
@@ -131,6 +137,7 @@ void GraspProblem::evaluate_contacts(const Eigen::Ref<const Eigen::VectorXd>& q)
                          edge_margin_slack_;
       inequality_jacobian_.row(row).noalias() = dg_dp * J_OC;
     }
+    lap(timings_.sdf_s);
   }
 
   const Eigen::Index num_coupling = robot.coupling_A().rows();

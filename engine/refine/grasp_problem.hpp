@@ -26,6 +26,7 @@
 // objective and each constraint block separately at the same x. A GraspProblem is the mutable
 // workspace of one thread; it allocates nothing per evaluation once constructed.
 
+#include <chrono>
 #include <cstdint>
 #include <optional>
 #include <random>
@@ -48,6 +49,15 @@ namespace frogger {
 /// m·l* reported when the min-weight LP has no solution (W of too low rank): a clearly
 /// infeasible value with a zero gradient.
 inline constexpr double kFailedNormalizedMinWeight = -1.0;
+
+/// Time spent in each part of evaluate() since begin_solve() (s): steady_clock laps, a clock
+/// read per part and contact, no allocation.
+struct EvaluationTimings {
+  double kinematics_s = 0.0;  ///< forward kinematics, contact positions and Jacobians
+  double sdf_s = 0.0;         ///< SDF queries, contact normals, edge-margin rows
+  double metric_s = 0.0;      ///< wrench matrix, min-weight LP + chain rule (Wu: h_fc)
+  double collision_s = 0.0;   ///< collision rows
+};
 
 class GraspProblem {
  public:
@@ -94,6 +104,8 @@ class GraspProblem {
   /// Distinct points evaluated since begin_solve() and min-weight LP failures among them.
   int num_point_evaluations() const { return num_point_evaluations_; }
   int num_lp_failures() const { return num_lp_failures_; }
+  /// Where evaluate() spent its time since begin_solve().
+  const EvaluationTimings& timings() const { return timings_; }
 
   const KinematicsData& kinematics() const { return kinematics_; }
 
@@ -102,6 +114,13 @@ class GraspProblem {
   void evaluate_min_weight();
   void evaluate_force_closure();
   void evaluate_collisions();
+  using Clock = std::chrono::steady_clock;
+  // Adds the time since the last lap to `bucket` and starts the next lap.
+  void lap(double& bucket) {
+    const Clock::time_point now = Clock::now();
+    bucket += std::chrono::duration<double>(now - lap_start_).count();
+    lap_start_ = now;
+  }
 
   RefineScenePtr scene_;
   bool is_frogger_;
@@ -137,6 +156,8 @@ class GraspProblem {
   double normalized_min_weight_ = 0.0;
   int num_point_evaluations_ = 0;
   int num_lp_failures_ = 0;
+  EvaluationTimings timings_;
+  Clock::time_point lap_start_;
 };
 
 }  // namespace frogger

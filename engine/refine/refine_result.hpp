@@ -10,6 +10,20 @@
 
 namespace frogger {
 
+/// Where one solve's time went (s), measured with std::chrono::steady_clock around each part
+/// (two clock reads per part and evaluation; nothing allocated). The four callback parts are
+/// inside `callbacks_s`; `nlopt_s` is the rest of the SLSQP wall time, NLopt's own work
+/// (the dense QP subproblem, BFGS update, line search logic) plus the callbacks' glue.
+struct SolveTimings {
+  double setup_s = 0.0;       ///< per-solve set-up: rebasing, clamping, begin_solve()
+  double kinematics_s = 0.0;  ///< forward kinematics and contact Jacobians
+  double sdf_s = 0.0;         ///< object SDF queries at the contacts (and edge-margin balls)
+  double metric_s = 0.0;      ///< wrench matrix, min-weight LP and its chain rule (Wu: h_fc)
+  double collision_s = 0.0;   ///< collision pair distances and gradients
+  double callbacks_s = 0.0;   ///< total time inside NLopt's objective and constraint callbacks
+  double nlopt_s = 0.0;       ///< solve_time_s − callbacks_s (≥ 0)
+};
+
 struct RefineResult {
   /// q* (nq, canonical order). Floating base: q[3:6] is a rotation vector relative to R_ref.
   Eigen::VectorXd q;
@@ -35,10 +49,17 @@ struct RefineResult {
   std::string error_message;
 
   int evaluations = 0;        ///< objective evaluations counted by NLopt (≈ SLSQP iterations + line-search steps)
+  /// SLSQP iterations, counted as objective evaluations that asked for the gradient: NLopt's
+  /// SLSQP asks for it at the start and at the end of each line search (an accepted step), never
+  /// during one. ≤ evaluations.
+  int iterations = 0;
+  /// Constraint callback invocations (equality and inequality blocks counted separately).
+  int constraint_evaluations = 0;
   int point_evaluations = 0;  ///< distinct points the problem evaluated (kinematics, SDF, LP)
   int lp_failures = 0;        ///< evaluations where the min-weight LP had no solution
   double solve_time_s = 0.0;       ///< SLSQP wall-clock time
   double validation_time_s = 0.0;  ///< independent check (exact collision distances, ε)
+  SolveTimings timings;            ///< the split of set-up and solve_time_s
 };
 
 }  // namespace frogger

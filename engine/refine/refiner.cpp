@@ -20,6 +20,19 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+// Adds the lifetime of the guard to `total` (s), also when the callback throws.
+class CallbackTimer {
+ public:
+  explicit CallbackTimer(double& total) : total_(total), start_(Clock::now()) {}
+  CallbackTimer(const CallbackTimer&) = delete;
+  CallbackTimer& operator=(const CallbackTimer&) = delete;
+  ~CallbackTimer() { total_ += seconds_since(start_); }
+
+ private:
+  double& total_;
+  Clock::time_point start_;
+};
+
 std::vector<double> filled(int size, double value) {
   return std::vector<double>(static_cast<size_t>(size), value);
 }
@@ -84,6 +97,8 @@ void RefineWorkspace::evaluate_or_stop(unsigned n, const double* x) {
 
 double RefineWorkspace::objective(unsigned n, const double* x, double* grad, void* data) {
   auto* self = static_cast<RefineWorkspace*>(data);
+  const CallbackTimer timer(self->callback_time_s_);
+  if (grad != nullptr) ++self->gradient_evaluations_;
   self->evaluate_or_stop(n, x);
   if (grad != nullptr) {
     std::memcpy(grad, self->problem_.objective_gradient().data(), n * sizeof(double));
@@ -94,6 +109,8 @@ double RefineWorkspace::objective(unsigned n, const double* x, double* grad, voi
 void RefineWorkspace::equalities(unsigned m, double* result, unsigned n, const double* x,
                                  double* grad, void* data) {
   auto* self = static_cast<RefineWorkspace*>(data);
+  const CallbackTimer timer(self->callback_time_s_);
+  ++self->constraint_evaluations_;
   self->evaluate_or_stop(n, x);
   std::memcpy(result, self->problem_.equality_values().data(), m * sizeof(double));
   // NLopt's grad is m × n row-major, exactly the layout of the row-major Jacobian.
@@ -105,6 +122,8 @@ void RefineWorkspace::equalities(unsigned m, double* result, unsigned n, const d
 void RefineWorkspace::inequalities(unsigned m, double* result, unsigned n, const double* x,
                                    double* grad, void* data) {
   auto* self = static_cast<RefineWorkspace*>(data);
+  const CallbackTimer timer(self->callback_time_s_);
+  ++self->constraint_evaluations_;
   self->evaluate_or_stop(n, x);
   std::memcpy(result, self->problem_.inequality_values().data(), m * sizeof(double));
   if (grad != nullptr) {
@@ -124,6 +143,7 @@ RefineResult refine(RefineWorkspace& workspace, const Eigen::Ref<const Eigen::Ve
   require(!std::isnan(controls.time_limit_s) && controls.time_limit_s >= 0.0,
           "RefineControls.time_limit_s must be >= 0, got " + std::to_string(controls.time_limit_s));
 
+  const Clock::time_point setup_start = Clock::now();
   RefineResult result;
   // Rebase: the rotation vector starts at 0 in a chart centred on the initial base orientation,
   // far from the parametrization's singularity.
@@ -137,12 +157,16 @@ RefineResult refine(RefineWorkspace& workspace, const Eigen::Ref<const Eigen::Ve
   workspace.problem_.begin_solve(result.R_ref, controls.seed);
   workspace.cancel_ = controls.cancel;
   workspace.error_message_.clear();
+  workspace.gradient_evaluations_ = 0;
+  workspace.constraint_evaluations_ = 0;
+  workspace.callback_time_s_ = 0.0;
   const double time_limit = std::min(options.solve_time_limit_s, controls.time_limit_s);
   // NLopt reads maxtime = 0 as "no limit": an exhausted budget becomes the smallest positive one.
   workspace.optimizer_.set_maxtime(std::isfinite(time_limit) ? std::max(time_limit, 1e-9) : 0.0);
 
   std::copy(result.q0.data(), result.q0.data() + robot.nq(), workspace.x_.begin());
   const Clock::time_point start = Clock::now();
+  result.timings.setup_s = std::chrono::duration<double>(start - setup_start).count();
   double final_objective = 0.0;
   nlopt::result status = nlopt::FAILURE;
   try {
@@ -170,6 +194,17 @@ RefineResult refine(RefineWorkspace& workspace, const Eigen::Ref<const Eigen::Ve
   result.evaluations = workspace.optimizer_.get_numevals();
   result.point_evaluations = workspace.problem_.num_point_evaluations();
   result.lp_failures = workspace.problem_.num_lp_failures();
+  result.iterations = workspace.gradient_evaluations_;
+  result.constraint_evaluations = workspace.constraint_evaluations_;
+  const EvaluationTimings& parts = workspace.problem_.timings();
+  result.timings.kinematics_s = parts.kinematics_s;
+  result.timings.sdf_s = parts.sdf_s;
+  result.timings.metric_s = parts.metric_s;
+  result.timings.collision_s = parts.collision_s;
+  // The callbacks run inside optimize(): their total cannot exceed the solve's wall time but
+  // for the clock reads' rounding; clamp so the split stays a split.
+  result.timings.callbacks_s = std::min(workspace.callback_time_s_, result.solve_time_s);
+  result.timings.nlopt_s = result.solve_time_s - result.timings.callbacks_s;
 
   const Clock::time_point validation_start = Clock::now();
   result.evaluation = workspace.validator_.evaluate(result.q, result.R_ref);

@@ -73,6 +73,10 @@ class RefineWorkspace {
   std::vector<double> x_;
   const std::atomic<bool>* cancel_ = nullptr;
   std::string error_message_;
+  // Per-solve counters of the callbacks (reset by refine()).
+  int gradient_evaluations_ = 0;
+  int constraint_evaluations_ = 0;
+  double callback_time_s_ = 0.0;
 };
 
 /// Refines q0 (size nq, finite; floating base rotation relative to R_ref). The floating base is

@@ -66,6 +66,16 @@ TrialResult run_trial(RefineWorkspace& workspace, const HeuristicSampler& sample
     const Eigen::Matrix3d R_ref = guess.base.q_WB.normalized().toRotationMatrix();
     trial.result = refine(workspace, guess.q, R_ref, controls);
     trial.solve_times_s.push_back(trial.result.solve_time_s + trial.result.validation_time_s);
+    SolveRecord record;
+    record.iterations = trial.result.iterations;
+    record.evaluations = trial.result.evaluations;
+    record.constraint_evaluations = trial.result.constraint_evaluations;
+    record.feasible = trial.result.feasible();
+    record.sample_time_s = trial.sample_times_s.back();
+    record.solve_time_s = trial.result.solve_time_s;
+    record.validation_time_s = trial.result.validation_time_s;
+    record.timings = trial.result.timings;
+    trial.solves.push_back(record);
     ++trial.num_solves;
     if (trial.result.feasible()) {
       trial.feasible = true;

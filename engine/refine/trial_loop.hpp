@@ -15,6 +15,18 @@
 
 namespace frogger {
 
+/// What one solve of a trial did (its counts and time split; see RefineResult).
+struct SolveRecord {
+  int iterations = 0;
+  int evaluations = 0;
+  int constraint_evaluations = 0;
+  bool feasible = false;
+  double sample_time_s = 0.0;      ///< drawing its initial guess
+  double solve_time_s = 0.0;       ///< SLSQP wall time
+  double validation_time_s = 0.0;  ///< independent check
+  SolveTimings timings;
+};
+
 /// What one trial produced.
 struct TrialResult {
   std::uint64_t seed = 0;   ///< the trial's seed (see candidate_seed)
@@ -25,6 +37,7 @@ struct TrialResult {
   double total_time_s = 0.0;           ///< wall-clock time of the whole trial (s)
   std::vector<double> solve_times_s;   ///< per solve: SLSQP + validation (s)
   std::vector<double> sample_times_s;  ///< per solve: drawing the initial guess (s)
+  std::vector<SolveRecord> solves;     ///< per solve: counts and time split
 };
 
 /// Seed of candidate / trial `index` of a request seeded with `request_seed` (SplitMix64 of

@@ -350,6 +350,7 @@ int run_bench(const BenchOptions& o) {
   std::vector<std::string> object_names;
   std::vector<std::string> object_sources;
   std::vector<nlohmann::json> trial_records;
+  nlohmann::json scene_setup_s = nlohmann::json::object();  // [method][object]: scene + sampler set-up (s)
   const auto start = std::chrono::steady_clock::now();
   for (const bench::BenchObject& object : objects) {
     if (!object.model) {
@@ -358,6 +359,15 @@ int run_bench(const BenchOptions& o) {
     }
     object_names.push_back(object.name);
     object_sources.push_back(object.source);
+    if (object.model->mesh_field() != nullptr) {
+      // Which sign path the SDF takes decides much of its cost: say it.
+      const MeshReport& report = object.model->report();
+      std::cerr << "  " << object.name << ": mesh, " << report.triangle_count << " triangles, "
+                << (report.watertight ? "watertight (pseudonormal sign)"
+                                      : std::to_string(report.boundary_edges) +
+                                            " boundary edges (winding-number sign)")
+                << "\n";
+    }
 #ifdef FROGGER_WITH_SIM
     const bool need_geometry = o.simulate || !o.render_dir.empty();
     std::optional<ObjectCollisionGeometry> geometry;
@@ -375,8 +385,12 @@ int run_bench(const BenchOptions& o) {
       RefineOptions options = base_options;
       options.method = parse_method(method);
       std::optional<cli::GraspSetting> setting;
+      const auto setup_start = std::chrono::steady_clock::now();
       try {
         setting = cli::make_grasp_setting(robot, object.model, options);
+        // Scene (collision pairs, FCL geometry, pyramid) and sampler: once per (object, method).
+        scene_setup_s[method][object.name] =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - setup_start).count();
       } catch (...) {
         log.failure(failure_json(object.name, method, std::nullopt, "scene", current_exception_reason()));
         continue;
@@ -448,6 +462,8 @@ int run_bench(const BenchOptions& o) {
             << o.min_normalized_min_weight << ", time limit " << o.time_limit_s << " s, edge margin "
             << o.edge_margin << " m, torques about " << o.torque_reference << ", " << o.threads << " thread(s)\n";
   bench::print_table1(rows, std::cout);
+  std::cout << "\n";
+  bench::print_time_split(rows, std::cout);
   if (!log.failures().empty()) {
     std::cout << log.failures().size() << " failure(s) recorded (the run went on):\n";
     for (const nlohmann::json& f : log.failures()) {
@@ -464,6 +480,9 @@ int run_bench(const BenchOptions& o) {
       summary[row.method] = bench::row_json(row);
     } else {
       per_object[row.method][row.object] = bench::row_json(row);
+      if (scene_setup_s.contains(row.method) && scene_setup_s[row.method].contains(row.object)) {
+        per_object[row.method][row.object]["scene_setup_s"] = scene_setup_s[row.method][row.object];
+      }
     }
   }
   log.summary({{"summary", summary}, {"per_object", per_object}, {"failures", log.failures()}});

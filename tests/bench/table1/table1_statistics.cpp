@@ -30,7 +30,8 @@ Table1Row table1_row(const std::vector<BenchRecord>& records, const std::string&
   Table1Row row;
   row.method = method;
   row.object = object;
-  std::vector<double> eps, l_norm, solve_times, solves, totals;
+  std::vector<double> eps, l_norm, solve_times, solves, totals, iterations, evaluations, constraint_evaluations;
+  TimeSplit& split = row.split;
   for (const BenchRecord& record : records) {
     if (record.method != method || (object != "overall" && record.object != object)) continue;
     const TrialResult& trial = record.trial;
@@ -46,6 +47,22 @@ Table1Row table1_row(const std::vector<BenchRecord>& records, const std::string&
     solves.push_back(trial.num_solves);
     totals.push_back(trial.total_time_s);
     solve_times.insert(solve_times.end(), trial.solve_times_s.begin(), trial.solve_times_s.end());
+    for (const SolveRecord& s : trial.solves) {
+      iterations.push_back(s.iterations);
+      evaluations.push_back(s.evaluations);
+      constraint_evaluations.push_back(s.constraint_evaluations);
+      ++split.solves;
+      split.sample_ms += 1e3 * s.sample_time_s;
+      split.setup_ms += 1e3 * s.timings.setup_s;
+      split.kinematics_ms += 1e3 * s.timings.kinematics_s;
+      split.sdf_ms += 1e3 * s.timings.sdf_s;
+      split.metric_ms += 1e3 * s.timings.metric_s;
+      split.collision_ms += 1e3 * s.timings.collision_s;
+      split.callbacks_ms += 1e3 * s.timings.callbacks_s;
+      split.nlopt_ms += 1e3 * s.timings.nlopt_s;
+      split.solve_ms += 1e3 * s.solve_time_s;
+      split.check_ms += 1e3 * s.validation_time_s;
+    }
     if (!trial.feasible) continue;
     ++row.converged;
     eps.push_back(trial.result.evaluation.epsilon);
@@ -57,6 +74,16 @@ Table1Row table1_row(const std::vector<BenchRecord>& records, const std::string&
   row.time_per_solve_s = cli::quartiles(solve_times);
   row.num_solves = cli::quartiles(solves);
   row.total_time_s = cli::quartiles(totals);
+  row.iterations = cli::quartiles(iterations);
+  row.evaluations = cli::quartiles(evaluations);
+  row.constraint_evaluations = cli::quartiles(constraint_evaluations);
+  if (split.solves > 0) {
+    const double n = split.solves;
+    for (double* part : {&split.sample_ms, &split.setup_ms, &split.kinematics_ms, &split.sdf_ms, &split.metric_ms,
+                         &split.collision_ms, &split.callbacks_ms, &split.nlopt_ms, &split.solve_ms, &split.check_ms}) {
+      *part /= n;
+    }
+  }
   return row;
 }
 
@@ -114,6 +141,26 @@ void print_table1(const std::vector<Table1Row>& rows, std::ostream& out) {
   }
 }
 
+void print_time_split(const std::vector<Table1Row>& rows, std::ostream& out) {
+  out << "Where the time goes: per solve, iterations (SLSQP, = gradient evaluations), objective and constraint\n"
+         "evaluations as median (q1, q3); times as the mean per solve (ms) so they add up: kinematics + sdf + lp +\n"
+         "collision <= callbacks, callbacks + nlopt = slsqp; sampling, set-up and the check are outside slsqp.\n";
+  const auto line = [&](const std::vector<std::string>& cells) {
+    out << std::left << std::setw(9) << cells[0] << std::setw(22) << cells[1];
+    for (std::size_t i = 2; i < cells.size(); ++i) out << std::setw(i < 5 ? 20 : 10) << cells[i];
+    out << "\n";
+  };
+  line({"method", "object", "iterations", "obj. evals", "constr. evals", "sample", "setup", "kinem.", "sdf", "lp",
+        "collision", "callbacks", "nlopt", "slsqp", "check"});
+  for (const Table1Row& row : rows) {
+    const TimeSplit& t = row.split;
+    line({row.method, row.object, quartiles_text(row.iterations, 0), quartiles_text(row.evaluations, 0),
+          quartiles_text(row.constraint_evaluations, 0), fixed(t.sample_ms, 3), fixed(t.setup_ms, 3),
+          fixed(t.kinematics_ms, 3), fixed(t.sdf_ms, 3), fixed(t.metric_ms, 3), fixed(t.collision_ms, 3),
+          fixed(t.callbacks_ms, 3), fixed(t.nlopt_ms, 3), fixed(t.solve_ms, 3), fixed(t.check_ms, 3)});
+  }
+}
+
 nlohmann::json row_json(const Table1Row& row) {
   nlohmann::json json = {{"trials", row.trials},
           {"converged", row.converged},
@@ -123,7 +170,22 @@ nlohmann::json row_json(const Table1Row& row) {
           {"num_solves", cli::quartiles_json(row.num_solves)},
           {"total_time_s", cli::quartiles_json(row.total_time_s)},
           {"l_norm", cli::quartiles_json(row.l_norm)},
-          {"eps", cli::quartiles_json(row.eps)}};
+          {"eps", cli::quartiles_json(row.eps)},
+          {"iterations", cli::quartiles_json(row.iterations)},
+          {"evaluations", cli::quartiles_json(row.evaluations)},
+          {"constraint_evaluations", cli::quartiles_json(row.constraint_evaluations)},
+          {"mean_time_per_solve_ms",
+           {{"solves", row.split.solves},
+            {"sample", row.split.sample_ms},
+            {"setup", row.split.setup_ms},
+            {"kinematics", row.split.kinematics_ms},
+            {"sdf", row.split.sdf_ms},
+            {"metric", row.split.metric_ms},
+            {"collision", row.split.collision_ms},
+            {"callbacks", row.split.callbacks_ms},
+            {"nlopt", row.split.nlopt_ms},
+            {"slsqp", row.split.solve_ms},
+            {"check", row.split.check_ms}}}};
   if (row.pick_measured) {
     // A rate over no trials is undefined: null, not 0.
     const auto rate = [](int count, int trials) {
@@ -148,6 +210,12 @@ nlohmann::json table1_definitions(bool pick_measured) {
           {"time_per_solve_s", "every solve of every trial: SLSQP + independent check, without sampling"},
           {"num_solves", "initial guesses refined per trial, all trials"},
           {"total_time_s", "wall-clock time per trial incl. sampling, all trials"},
+          {"iterations", "SLSQP iterations per solve (objective evaluations with a gradient), every solve"},
+          {"evaluations", "objective evaluations per solve (incl. line-search steps), every solve"},
+          {"constraint_evaluations", "constraint callback calls per solve (equality and inequality blocks), every solve"},
+          {"mean_time_per_solve_ms", "mean over every solve (ms): sample (initial guess), setup (per-solve), kinematics, "
+                                     "sdf, metric (wrench matrix + LP), collision (inside callbacks), callbacks, nlopt "
+                                     "(slsqp - callbacks), slsqp (solve wall time), check (independent validation)"},
           {"percentiles", "linear interpolation between closest ranks (NumPy default, R type 7)"},
           {"errors", "trials whose refinement threw an exception (reason in failures; counted as not converged)"},
           {"pick_success", pick_measured ? "the reported grasp held in MuJoCo through the shaky pickup "

@@ -52,6 +52,14 @@ struct BenchRecord {
   std::string error;
 };
 
+/// Where the solves of a row spent their time: means over every solve (ms per solve), so the
+/// parts add up (kinematics + sdf + metric + collision ≤ callbacks; callbacks + nlopt = solve).
+struct TimeSplit {
+  int solves = 0;
+  double sample_ms = 0.0, setup_ms = 0.0, kinematics_ms = 0.0, sdf_ms = 0.0, metric_ms = 0.0,
+         collision_ms = 0.0, callbacks_ms = 0.0, nlopt_ms = 0.0, solve_ms = 0.0, check_ms = 0.0;
+};
+
 /// One line of Table I.
 struct Table1Row {
   std::string method;
@@ -73,6 +81,10 @@ struct Table1Row {
   cli::Quartiles time_per_solve_s;
   cli::Quartiles num_solves;
   cli::Quartiles total_time_s;
+  cli::Quartiles iterations;              ///< SLSQP iterations per solve, every solve
+  cli::Quartiles evaluations;             ///< objective evaluations per solve, every solve
+  cli::Quartiles constraint_evaluations;  ///< constraint callbacks per solve, every solve
+  TimeSplit split;
 };
 
 /// The row of the records with this method and (unless `object` is "overall") this object.
@@ -87,6 +99,11 @@ std::vector<Table1Row> table1_rows(const std::vector<BenchRecord>& records,
 /// Prints the rows as an aligned text table headed by the definitions above (pick-success
 /// columns when any row has them).
 void print_table1(const std::vector<Table1Row>& rows, std::ostream& out);
+
+/// Prints "where the time goes": per row the solves' iterations and evaluations (medians) and
+/// the mean time split per solve (ms): sampling, set-up, kinematics, SDF, LP (metric),
+/// collision, NLopt's own work, SLSQP total and the independent check.
+void print_time_split(const std::vector<Table1Row>& rows, std::ostream& out);
 
 /// The JSON summary of one row: trials, converged, converged_fraction, errors and {median, q1,
 /// q3, count} for time_per_solve_s, num_solves, total_time_s, l_norm, eps; with pick success

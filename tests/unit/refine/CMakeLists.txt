@@ -11,7 +11,7 @@ find_library(FROGGER_GLPK_LIBRARY glpk REQUIRED)
 find_package(orocos_kdl REQUIRED)
 frogger_add_test(test_refine
   SOURCES test_refine_options.cpp test_grasp_problem_gradients.cpp test_refine_end_to_end.cpp
-          test_refine_determinism.cpp test_edge_margin.cpp test_torque_reference.cpp ${PROJECT_SOURCE_DIR}/tests/unit/object/test_helpers.cpp
+          test_refine_determinism.cpp test_edge_margin.cpp test_torque_reference.cpp test_solve_profile.cpp ${PROJECT_SOURCE_DIR}/tests/unit/object/test_helpers.cpp
   LIBS frogger_refine fcl ${FROGGER_KDL_PARSER_LIBRARY} ${FROGGER_URDFDOM_MODEL_LIBRARY} ${orocos_kdl_LIBRARIES}
        ${FROGGER_GLPK_LIBRARY}
   LABELS unit)

@@ -152,6 +152,21 @@ TEST_F(EngineServer, RefineOfARegisteredMeshEqualsTheInProcessEngine) {
     EXPECT_EQ(r.normalized_min_weight(), local.evaluation.normalized_min_weight);
     EXPECT_EQ(r.nlopt_status(), local.nlopt_status);
     EXPECT_EQ(r.function_evaluations(), static_cast<std::uint32_t>(local.evaluations));
+    // The solve's profile travels end to end: counts equal the in-process solve's, times are a split.
+    EXPECT_EQ(r.iterations(), static_cast<std::uint32_t>(local.iterations));
+    EXPECT_GE(r.iterations(), 1u);
+    EXPECT_LE(r.iterations(), r.function_evaluations());
+    ASSERT_TRUE(r.has_profile());
+    const v1::SolveProfile& profile = r.profile();
+    EXPECT_EQ(profile.constraint_evaluations(), static_cast<std::uint32_t>(local.constraint_evaluations));
+    for (const double t : {profile.setup_time(), profile.kinematics_time(), profile.sdf_time(), profile.metric_time(),
+                           profile.collision_time(), profile.callback_time(), profile.nlopt_time()}) {
+      EXPECT_GE(t, 0.0);
+    }
+    EXPECT_LE(profile.kinematics_time() + profile.sdf_time() + profile.metric_time() + profile.collision_time(),
+              profile.callback_time());
+    EXPECT_NEAR(profile.callback_time() + profile.nlopt_time(), r.solve_time(), 1e-9);
+    EXPECT_EQ(profile.sample_time(), 0.0);  // Refine does not sample
     EXPECT_EQ(r.contacts_size(), static_cast<int>(allegro_->fingertips().size()));
     EXPECT_GT(r.solve_time(), 0.0);
   }
