@@ -40,6 +40,7 @@ std::string scene_key(const RobotModel* robot, const ObjectModel* object,
   }
   append_bytes(key, options.xtol_rel);
   append_bytes(key, options.xtol_abs);
+  append_bytes(key, options.ftol_rel);
   append_bytes(key, options.max_evaluations);
   append_bytes(key, options.solve_time_limit_s);
   append_bytes(key, options.trial_time_limit_s);

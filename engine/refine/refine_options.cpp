@@ -83,6 +83,7 @@ void validate_refine_options(const RefineOptions& o) {
   require_positive("tolerances.edge_margin", o.tolerances.edge_margin);
   require_in_range("xtol_rel", o.xtol_rel, 0.0, 1.0);
   require_in_range("xtol_abs", o.xtol_abs, 0.0, 1.0);
+  require_in_range("ftol_rel", o.ftol_rel, 0.0, 1.0);
   if (o.max_evaluations < 1) reject("max_evaluations", "must be >= 1", o.max_evaluations);
   if (!(o.solve_time_limit_s > 0.0)) {  // +∞ allowed, NaN rejected
     reject("solve_time_limit_s", "must be > 0 (+inf for none)", o.solve_time_limit_s);

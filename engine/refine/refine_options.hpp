@@ -83,6 +83,9 @@ struct RefineOptions {
   // NLopt LD_SLSQP stopping criteria.
   double xtol_rel = 1e-6;
   double xtol_abs = 1e-6;
+  /// Relative change of the objective (−l*) between SLSQP iterations below which the solve
+  /// stops; NLopt applies it only once its best point is feasible (0: off).
+  double ftol_rel = 0.0;
   int max_evaluations = 1000;
   /// Wall-clock limit of one SLSQP solve (s), +∞ for none. Binding limits make results depend
   /// on machine speed; max_evaluations alone is deterministic.

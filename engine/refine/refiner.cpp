@@ -55,6 +55,7 @@ RefineWorkspace::RefineWorkspace(RefineScenePtr scene)
       std::vector<double>(robot.q_upper().data(), robot.q_upper().data() + robot.nq()));
   optimizer_.set_xtol_rel(options.xtol_rel);
   optimizer_.set_xtol_abs(options.xtol_abs);
+  optimizer_.set_ftol_rel(options.ftol_rel);
   optimizer_.set_maxeval(options.max_evaluations);
   optimizer_.set_min_objective(&RefineWorkspace::objective, this);
 

@@ -72,6 +72,7 @@ struct BenchOptions {
   double scale = 1.0;
   std::string hessian = "smooth";
   double edge_margin = 0.0;  // RefineOptions::edge_margin (m), 0: off
+  double ftol_rel = RefineOptions{}.ftol_rel;  // NLopt stopping rule on −l* (0: off)
   std::string torque_reference = to_string(RefineOptions{}.torque_reference);  // com | origin
   std::string json_path;
   std::string jsonl_path;
@@ -333,6 +334,7 @@ int run_bench(const BenchOptions& o) {
   base_options.trial_time_limit_s = o.time_limit_s;
   base_options.max_solves_per_trial = o.max_solves;
   base_options.edge_margin = o.edge_margin;
+  base_options.ftol_rel = o.ftol_rel;
   base_options.torque_reference = parse_torque_reference(o.torque_reference, "--torque-reference");
   // The same seed for every (object, method): both methods start from the same guesses.
   base_options.seed = o.seed;
@@ -344,7 +346,7 @@ int run_bench(const BenchOptions& o) {
             << o.trials << " trial(s) each, methods " << o.methods << ", seed " << o.seed << ", mu "
             << o.friction_coefficient << ", l_bar " << o.min_normalized_min_weight << ", time limit "
             << o.time_limit_s << " s, edge margin " << o.edge_margin << " m, torques about "
-            << o.torque_reference << ", " << o.threads << " thread(s)\n";
+            << o.torque_reference << ", ftol_rel " << o.ftol_rel << ", " << o.threads << " thread(s)\n";
   if (!jsonl_path.empty()) std::cerr << "frogger-bench: streaming results to " << jsonl_path << "\n";
   std::vector<bench::BenchRecord> records;
   std::vector<std::string> object_names;
@@ -503,6 +505,7 @@ int run_bench(const BenchOptions& o) {
                            {"scale", o.scale},
                            {"table", !robot->has_floating_base()},
                            {"edge_margin", o.edge_margin},
+                           {"ftol_rel", o.ftol_rel},
                            {"torque_reference", o.torque_reference},
                            {"hessian", o.hessian}};
 #ifdef FROGGER_WITH_SIM
@@ -556,6 +559,11 @@ int main(int argc, char** argv) {
                  "Keep every contact this far (m) from convex edges and tips: a ball of this radius tangent "
                  "at the contact must fit inside the object (0: off, at most 0.02)")
       ->check(CLI::Range(0.0, 0.02))
+      ->capture_default_str();
+  app.add_option("--ftol-rel", options.ftol_rel,
+                 "Stop a solve once its point is feasible and -l* changes by less than this relative amount per "
+                 "SLSQP iteration (0: off)")
+      ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   app.add_option("--torque-reference", options.torque_reference,
                  "Point the wrenches' torques are taken about: com (centre of mass) or origin (the object frame's "

@@ -54,6 +54,11 @@ TEST(RefineOptions, RejectsOtherOutOfRangeFields) {
   options = {};
   options.max_evaluations = 0;
   EXPECT_THAT(rejection(options), HasSubstr("max_evaluations"));
+  for (double f : {-1e-6, 2.0, std::numeric_limits<double>::quiet_NaN()}) {
+    options = {};
+    options.ftol_rel = f;
+    EXPECT_THAT(rejection(options), HasSubstr("ftol_rel")) << "ftol_rel = " << f;
+  }
   options = {};
   options.trial_time_limit_s = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THAT(rejection(options), HasSubstr("trial_time_limit_s"));

@@ -99,5 +99,29 @@ TEST(SolveProfile, CountsAreReproducible) {
   EXPECT_EQ(ra.constraint_evaluations, rb.constraint_evaluations);
 }
 
+// ftol_rel only adds a termination test to the same SLSQP path: a solve with it stops no later
+// than the one without, from the same start, and stays reproducible.
+TEST(SolveProfile, FtolStopsNoLater) {
+  RefineOptions options = profile_options();
+  const RefineScenePtr plain = test::make_scene("allegro_rh", "analytic_sphere", options);
+  options.ftol_rel = 1e-3;
+  const RefineScenePtr stopping = test::make_scene("allegro_rh", "analytic_sphere", options);
+  const HeuristicSampler sampler = make_sampler(*plain, test::reproducible_sampler_options());
+  SamplerWorkspace sampler_workspace(plain->robot());
+  std::mt19937_64 rng(21);
+  RefineWorkspace a(plain), b(stopping);
+  for (int k = 0; k < 3; ++k) {
+    const InitialGuess guess = sampler.sample(rng, sampler_workspace);
+    const Eigen::Matrix3d R = guess.base.q_WB.toRotationMatrix();
+    const RefineResult full = refine(a, guess.q, R);
+    const RefineResult early = refine(b, guess.q, R);
+    EXPECT_LE(early.evaluations, full.evaluations) << "guess " << k;
+    EXPECT_LE(early.iterations, full.iterations) << "guess " << k;
+    expect_consistent(early);
+    const RefineResult again = refine(b, guess.q, R);
+    EXPECT_EQ(again.q, early.q);
+  }
+}
+
 }  // namespace
 }  // namespace frogger
