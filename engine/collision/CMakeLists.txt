@@ -1,6 +1,7 @@
 # frogger_collision: the collision constraints φ_k(q) ≥ d_k of the refinement problem (self,
 # link–object, link–table) with gradients, on FCL geometry and the object SDF.
 add_library(frogger_collision STATIC
+  bounding_sphere.cpp
   collision_evaluator.cpp
   collision_pair.cpp
   collision_scene.cpp

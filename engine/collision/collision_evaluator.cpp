@@ -10,6 +10,7 @@
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
 
+#include "collision/bounding_sphere.hpp"
 #include "collision/gjk_distance.hpp"
 #include "collision/lowest_point.hpp"
 #include "collision/sphere_cover.hpp"
@@ -32,6 +33,19 @@ double aabb_distance(const Eigen::Vector3d& lo1, const Eigen::Vector3d& hi1,
                      const Eigen::Vector3d& lo2, const Eigen::Vector3d& hi2) {
   const Eigen::Vector3d gap = (lo2 - hi1).cwiseMax(lo1 - hi2).cwiseMax(0.0);
   return gap.norm();
+}
+
+// A shape pair is skipped when its lower bound is at least the threshold plus this (m): the
+// bound and the exact query round differently, so a bound equal to the pair's best value could
+// hide a candidate a rounding error below it.
+constexpr double kPruneMargin = 1e-9;
+
+// What a shape pair's distance lower bound must reach for the pair to be skipped: the
+// activation distance, or just above the pair's best φ so far when that is positive. Never
+// ≤ 0: the AABB and sphere-to-box gaps bound the distance of separated shapes only (they are
+// 0 or meaningless once the shapes overlap), and a penetration depth from FCL is an estimate.
+double prune_threshold(double best_phi, double activation) {
+  return best_phi > 0.0 ? std::min(best_phi + kPruneMargin, activation) : activation;
 }
 
 // Witness points from FCL with a = nearest point on A, b on B: φ = n̂ᵀ(a − b), so n̂ points from
@@ -70,6 +84,7 @@ CollisionEvaluator::CollisionEvaluator(std::shared_ptr<const CollisionScene> sce
   X_WG_.resize(num_shapes, Eigen::Isometry3d::Identity());
   aabb_lower_W_.resize(num_shapes, Eigen::Vector3d::Zero());
   aabb_upper_W_.resize(num_shapes, Eigen::Vector3d::Zero());
+  sphere_center_W_.resize(num_shapes, Eigen::Vector3d::Zero());
   J_a_.setZero(3, nq);
   J_b_.setZero(3, nq);
   distance_request_ = fcl::DistanceRequestd(true, false, 0.0, 0.0, 1e-8, fcl::GST_INDEP);
@@ -94,6 +109,7 @@ void CollisionEvaluator::update_shape_poses(const KinematicsData& kin) {
     const Eigen::Vector3d half_W = X_WG_[s].linear().cwiseAbs() * data.aabb_half_extents_G;
     aabb_lower_W_[s] = center_W - half_W;
     aabb_upper_W_[s] = center_W + half_W;
+    sphere_center_W_[s] = X_WG_[s] * data.bounding_sphere.center_G;
   }
 }
 
@@ -288,6 +304,7 @@ void CollisionEvaluator::evaluate(const KinematicsData& kin, Eigen::Ref<Eigen::V
   }
   update_shape_poses(kin);
   sdf_queries_ = 0;
+  narrowphase_queries_ = 0;
   const double activation = scene.settings().activation_distance;
 
   for (int k = 0; k < n; ++k) {
@@ -309,10 +326,16 @@ void CollisionEvaluator::evaluate(const KinematicsData& kin, Eigen::Ref<Eigen::V
             const auto [first_b, last_b] = scene.link_shape_range(pair.link_b);
             for (int sb = first_b; sb < last_b; ++sb) {
               const size_t ub = static_cast<size_t>(sb);
+              // Skipped when neither the row nor the pair's minimum could take its value.
+              const double threshold = prune_threshold(best.phi, activation);
               if (aabb_distance(aabb_lower_W_[ua], aabb_upper_W_[ua], aabb_lower_W_[ub],
-                                aabb_upper_W_[ub]) >= activation) {
+                                aabb_upper_W_[ub]) >= threshold ||
+                  sphere_sphere_lower_bound(sphere_center_W_[ua], scene.shapes()[ua].bounding_sphere.radius,
+                                            sphere_center_W_[ub],
+                                            scene.shapes()[ub].bounding_sphere.radius) >= threshold) {
                 continue;
               }
+              ++narrowphase_queries_;
               ShapeDistance d;
               d.phi = convex_distance(scene.shapes()[ua].support, scene.shapes()[ua].shape->geometry.get(),
                                       X_WG_[ua], scene.shapes()[ub].support,
@@ -325,10 +348,20 @@ void CollisionEvaluator::evaluate(const KinematicsData& kin, Eigen::Ref<Eigen::V
             break;
           }
           case PairKind::kObject: {
+            // A mesh object's sphere cover may report less than the true distance, so a bound
+            // on the latter cannot stand in for it below the activation distance: those shapes
+            // keep the AABB cut at the activation distance alone.
+            const bool cover = scene.object_is_mesh() && scene.shapes()[ua].shape->type != ShapeType::kSphere;
+            const double threshold = cover ? activation : prune_threshold(best.phi, activation);
             if (aabb_distance(aabb_lower_W_[ua], aabb_upper_W_[ua], scene.object_aabb_lower_W(),
-                              scene.object_aabb_upper_W()) >= activation) {
+                              scene.object_aabb_upper_W()) >= threshold ||
+                (!cover && point_box_distance(sphere_center_W_[ua], scene.object_aabb_lower_W(),
+                                   scene.object_aabb_upper_W()) -
+                        scene.shapes()[ua].bounding_sphere.radius >=
+                    threshold)) {
               continue;
             }
+            ++narrowphase_queries_;
             ShapeDistance d;
             // Shapes that cannot beat the pair's current minimum (or the cut-off) are skipped.
             shape_object_distance(sa, std::min(best.phi, activation), d);
@@ -337,6 +370,7 @@ void CollisionEvaluator::evaluate(const KinematicsData& kin, Eigen::Ref<Eigen::V
           }
           case PairKind::kTable: {
             if (aabb_lower_W_[ua].z() >= activation) continue;
+            ++narrowphase_queries_;
             ShapeDistance d;
             table_distance(sa, d);
             keep_minimum(best, d);

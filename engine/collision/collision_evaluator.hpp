@@ -54,6 +54,13 @@ class CollisionEvaluator {
   const std::vector<PairWitness>& witnesses() const { return witnesses_; }
   /// Object SDF queries the sphere covers spent in the last evaluate() call (profiling).
   int last_cover_sdf_queries() const { return sdf_queries_; }
+  /// Shape-level distance queries (GJK, object SDF / sphere cover, table) the last evaluate()
+  /// call ran, after the broadphase (profiling). The broadphase skips a shape pair whose
+  /// lower bound — the larger of the world-AABB gap and the bounding-sphere gap
+  /// (bounding_sphere.hpp) — is not below min(the pair's best φ so far, activation_distance):
+  /// its exact value could neither enter the row nor beat the pair's minimum, so g and ∂g/∂q
+  /// are those of querying every shape pair.
+  int last_narrowphase_queries() const { return narrowphase_queries_; }
 
   /// Independent check at a configuration (after forward_kinematics): φ_k for every pair on the
   /// exact geometry without the activation cut-off. Exact for positive distances; negative
@@ -101,8 +108,11 @@ class CollisionEvaluator {
   /// World pose and world AABB of every shape at the current configuration.
   std::vector<Eigen::Isometry3d> X_WG_;
   std::vector<Eigen::Vector3d> aabb_lower_W_, aabb_upper_W_;
+  /// World centre of every shape's bounding sphere at the current configuration.
+  std::vector<Eigen::Vector3d> sphere_center_W_;
   Eigen::Matrix3Xd J_a_, J_b_;
   int sdf_queries_ = 0;
+  int narrowphase_queries_ = 0;
   fcl::DistanceRequestd distance_request_;
   fcl::DistanceResultd distance_result_;
   fcl::CollisionRequestd collision_request_;

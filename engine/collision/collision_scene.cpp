@@ -91,6 +91,7 @@ CollisionScene::CollisionScene(RobotModelPtr robot, std::shared_ptr<const Object
       const fcl::AABBd& box = shape.geometry->aabb_local;
       data.aabb_center_G = 0.5 * (box.min_ + box.max_);
       data.aabb_half_extents_G = 0.5 * (box.max_ - box.min_);
+      data.bounding_sphere = bounding_sphere(shape);
       data.surface_samples_G = sample_shape_surface(shape, kSampleSpacing, kMaxSampleDivisions);
       data.support = convex_support(shape);
       shapes_.push_back(std::move(data));

@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 #include <fcl/geometry/collision_geometry.h>
 
+#include "collision/bounding_sphere.hpp"
 #include "collision/collision_pair.hpp"
 #include "collision/collision_settings.hpp"
 #include "collision/convex_support.hpp"
@@ -39,6 +40,8 @@ struct ShapeCollisionData {
   /// Centre and half extents of the shape's bounding box in G (m), for the broadphase.
   Eigen::Vector3d aabb_center_G = Eigen::Vector3d::Zero();
   Eigen::Vector3d aabb_half_extents_G = Eigen::Vector3d::Zero();
+  /// A sphere containing the shape (bounding_sphere.hpp), for the broadphase's second bound.
+  BoundingSphere bounding_sphere;
   /// Points on the shape's surface in G (vertices, edge and face points, ~4 mm apart), for
   /// diagnostics; evaluate() queries sphere_cover instead.
   std::vector<Eigen::Vector3d> surface_samples_G;

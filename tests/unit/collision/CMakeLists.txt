@@ -8,3 +8,5 @@ frogger_add_test(test_sphere_cover SOURCES test_sphere_cover.cpp
                  LIBS frogger_collision LABELS unit)
 frogger_add_test(test_gjk_distance SOURCES test_gjk_distance.cpp
                  LIBS frogger_collision LABELS unit)
+frogger_add_test(test_broadphase_bounds SOURCES test_broadphase_bounds.cpp
+                 LIBS frogger_collision LABELS unit)
