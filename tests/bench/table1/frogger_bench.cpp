@@ -72,6 +72,7 @@ struct BenchOptions {
   double scale = 1.0;
   std::string hessian = "smooth";
   double edge_margin = 0.0;  // RefineOptions::edge_margin (m), 0: off
+  double ftol_rel = RefineOptions{}.ftol_rel;  // NLopt stopping rule on −l* (0: off)
   std::string torque_reference = to_string(RefineOptions{}.torque_reference);  // com | origin
   std::string json_path;
   std::string jsonl_path;
@@ -334,6 +335,7 @@ int run_bench(const BenchOptions& o) {
   base_options.trial_time_limit_s = o.time_limit_s;
   base_options.max_solves_per_trial = o.max_solves;
   base_options.edge_margin = o.edge_margin;
+  base_options.ftol_rel = o.ftol_rel;
   base_options.torque_reference = parse_torque_reference(o.torque_reference, "--torque-reference");
   // The same seed for every (object, method): both methods start from the same guesses.
   base_options.seed = o.seed;
@@ -345,12 +347,13 @@ int run_bench(const BenchOptions& o) {
             << o.trials << " trial(s) each, methods " << o.methods << ", seed " << o.seed << ", mu "
             << o.friction_coefficient << ", l_bar " << o.min_normalized_min_weight << ", time limit "
             << o.time_limit_s << " s, edge margin " << o.edge_margin << " m, torques about "
-            << o.torque_reference << ", " << o.threads << " thread(s)\n";
+            << o.torque_reference << ", ftol_rel " << o.ftol_rel << ", " << o.threads << " thread(s)\n";
   if (!jsonl_path.empty()) std::cerr << "frogger-bench: streaming results to " << jsonl_path << "\n";
   std::vector<bench::BenchRecord> records;
   std::vector<std::string> object_names;
   std::vector<std::string> object_sources;
   std::vector<nlohmann::json> trial_records;
+  nlohmann::json scene_setup_s = nlohmann::json::object();  // [method][object]: scene + sampler set-up (s)
   const auto start = std::chrono::steady_clock::now();
   for (const bench::BenchObject& object : objects) {
     if (!object.model) {
@@ -359,6 +362,15 @@ int run_bench(const BenchOptions& o) {
     }
     object_names.push_back(object.name);
     object_sources.push_back(object.source);
+    if (object.model->mesh_field() != nullptr) {
+      // Which sign path the SDF takes decides much of its cost: say it.
+      const MeshReport& report = object.model->report();
+      std::cerr << "  " << object.name << ": mesh, " << report.triangle_count << " triangles, "
+                << (report.watertight ? "watertight (pseudonormal sign)"
+                                      : std::to_string(report.boundary_edges) +
+                                            " boundary edges (winding-number sign)")
+                << "\n";
+    }
 #ifdef FROGGER_WITH_SIM
     const bool need_geometry = o.simulate || !o.render_dir.empty();
     std::optional<ObjectCollisionGeometry> geometry;
@@ -376,8 +388,12 @@ int run_bench(const BenchOptions& o) {
       RefineOptions options = base_options;
       options.method = parse_method(method);
       std::optional<cli::GraspSetting> setting;
+      const auto setup_start = std::chrono::steady_clock::now();
       try {
         setting = cli::make_grasp_setting(robot, object.model, options);
+        // Scene (collision pairs, FCL geometry, pyramid) and sampler: once per (object, method).
+        scene_setup_s[method][object.name] =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - setup_start).count();
       } catch (...) {
         log.failure(failure_json(object.name, method, std::nullopt, "scene", current_exception_reason()));
         continue;
@@ -449,6 +465,8 @@ int run_bench(const BenchOptions& o) {
             << o.min_normalized_min_weight << ", time limit " << o.time_limit_s << " s, edge margin "
             << o.edge_margin << " m, torques about " << o.torque_reference << ", " << o.threads << " thread(s)\n";
   bench::print_table1(rows, std::cout);
+  std::cout << "\n";
+  bench::print_time_split(rows, std::cout);
   if (!log.failures().empty()) {
     std::cout << log.failures().size() << " failure(s) recorded (the run went on):\n";
     for (const nlohmann::json& f : log.failures()) {
@@ -465,6 +483,9 @@ int run_bench(const BenchOptions& o) {
       summary[row.method] = bench::row_json(row);
     } else {
       per_object[row.method][row.object] = bench::row_json(row);
+      if (scene_setup_s.contains(row.method) && scene_setup_s[row.method].contains(row.object)) {
+        per_object[row.method][row.object]["scene_setup_s"] = scene_setup_s[row.method][row.object];
+      }
     }
   }
   log.summary({{"summary", summary}, {"per_object", per_object}, {"failures", log.failures()}});
@@ -485,6 +506,7 @@ int run_bench(const BenchOptions& o) {
                            {"scale", o.scale},
                            {"table", !robot->has_floating_base()},
                            {"edge_margin", o.edge_margin},
+                           {"ftol_rel", o.ftol_rel},
                            {"torque_reference", o.torque_reference},
                            {"hessian", o.hessian}};
 #ifdef FROGGER_WITH_SIM
@@ -538,6 +560,11 @@ int main(int argc, char** argv) {
                  "Keep every contact this far (m) from convex edges and tips: a ball of this radius tangent "
                  "at the contact must fit inside the object (0: off, at most 0.02)")
       ->check(CLI::Range(0.0, 0.02))
+      ->capture_default_str();
+  app.add_option("--ftol-rel", options.ftol_rel,
+                 "Stop a solve once its point is feasible and -l* changes by less than this relative amount per "
+                 "SLSQP iteration (0: off)")
+      ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   app.add_option("--torque-reference", options.torque_reference,
                  "Point the wrenches' torques are taken about: com (centre of mass) or origin (the object frame's "
