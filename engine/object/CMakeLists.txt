@@ -2,6 +2,8 @@
 # and Hessian), mass properties, bounding boxes and the generated builtin test objects.
 add_library(frogger_object STATIC
   builtin_objects.cpp
+  depth_image.cpp
+  marching_tetrahedra.cpp
   closest_point_triangle.cpp
   convex_piece_files.cpp
   mass_properties.cpp
@@ -11,6 +13,13 @@ add_library(frogger_object STATIC
   mesh_size_precheck.cpp
   object_model.cpp
   oriented_bounding_box.cpp
+  point_cloud_reconstruction.cpp
+  point_kd_tree.cpp
+  point_neighbours.cpp
+  point_normals.cpp
+  point_outliers.cpp
+  point_voxel_downsample.cpp
+  point_winding_number.cpp
   primitive.cpp
   primitive_mesh.cpp
   sealed_io_system.cpp

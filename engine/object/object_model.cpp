@@ -9,6 +9,7 @@
 
 #include "common/error.hpp"
 #include "object/mesh_cleaning.hpp"
+#include "object/point_cloud_reconstruction.hpp"
 #include "object/primitive_mesh.hpp"
 
 namespace frogger {
@@ -56,7 +57,7 @@ std::shared_ptr<const ObjectModel> ObjectModel::from_mesh(TriangleMesh mesh, std
   return build_from_soup(std::move(mesh), std::move(name), options);
 }
 
-std::shared_ptr<const ObjectModel> ObjectModel::build_from_soup(TriangleMesh mesh,
+std::shared_ptr<ObjectModel> ObjectModel::build_from_soup(TriangleMesh mesh,
                                                                 std::string name,
                                                                 const MeshLoadOptions& options) {
   std::shared_ptr<ObjectModel> model(new ObjectModel());
@@ -77,6 +78,45 @@ std::shared_ptr<const ObjectModel> ObjectModel::build_from_soup(TriangleMesh mes
       [&field](const Eigen::Vector3d& p) { return field.signed_distance(p) < 0.0; }, model->aabb_, model->obb_,
       model->name_, warning);
   if (!warning.empty()) model->report_.warnings.push_back(warning);
+  return model;
+}
+
+std::shared_ptr<const ObjectModel> ObjectModel::from_point_cloud(const PointCloud& cloud,
+                                                                 const PointCloudOptions& options,
+                                                                 double density) {
+  const std::string name = "point cloud (" + std::to_string(cloud.points.size()) + " points)";
+  require(std::isfinite(density) && density > 0.0,
+          name + ": density must be positive and finite, got " + std::to_string(density));
+  PointCloudReport cloud_report;
+  std::vector<std::string> warnings;
+  TriangleMesh mesh = reconstruct_point_cloud(cloud, options, name, cloud_report, warnings);
+  MeshLoadOptions mesh_options;
+  mesh_options.density = density;
+  std::shared_ptr<ObjectModel> model = build_from_soup(std::move(mesh), name, mesh_options);
+  // Distance of the reconstruction to the points it was built from (an even stride of at most
+  // 20,000 of the input points; outliers included, so a large p95 can mean kept outliers).
+  const std::size_t n = cloud.points.size();
+  const std::size_t stride = std::max<std::size_t>(1, n / 20000);
+  std::vector<double> distances;
+  distances.reserve(n / stride + 1);
+  for (std::size_t i = 0; i < n; i += stride) {
+    distances.push_back(std::abs(model->signed_distance(cloud.points[i])));
+  }
+  auto quantile = [&distances](double q) {
+    const auto at = static_cast<std::ptrdiff_t>(q * static_cast<double>(distances.size() - 1));
+    std::nth_element(distances.begin(), distances.begin() + at, distances.end());
+    return distances[static_cast<std::size_t>(at)];
+  };
+  cloud_report.distance_median = quantile(0.5);
+  cloud_report.distance_p95 = quantile(0.95);
+  if (cloud_report.distance_p95 > 3.0 * cloud_report.grid_cell + 3.0 * cloud_report.point_spacing) {
+    std::ostringstream out;
+    out << name << ": the surface lies far from some points (95th percentile " << cloud_report.distance_p95 * 1e3
+        << " mm): noisy points, outliers or inconsistent normals";
+    warnings.push_back(out.str());
+  }
+  for (std::string& w : warnings) model->report_.warnings.push_back(std::move(w));
+  model->point_cloud_report_ = cloud_report;
   return model;
 }
 

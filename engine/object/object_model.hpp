@@ -15,6 +15,7 @@
 #include "object/mesh_loading.hpp"
 #include "object/mesh_report.hpp"
 #include "object/oriented_bounding_box.hpp"
+#include "object/point_cloud.hpp"
 #include "object/primitive.hpp"
 #include "object/sdf_query.hpp"
 #include "object/triangle_mesh.hpp"
@@ -41,6 +42,13 @@ class ObjectModel {
   /// Analytic primitive (exact SDF, gradient and Hessian) of uniform `density` [kg/m^3].
   static std::shared_ptr<const ObjectModel> from_primitive(const Primitive& primitive,
                                                            double density = 150.0);
+
+  /// A closed surface reconstructed from an observed point cloud in O (see
+  /// point_cloud_reconstruction.hpp: the unseen side is closed, and the report says so), of
+  /// uniform `density` [kg/m^3]. Throws InputError naming the field and the reason.
+  static std::shared_ptr<const ObjectModel> from_point_cloud(const PointCloud& cloud,
+                                                             const PointCloudOptions& options = {},
+                                                             double density = 150.0);
 
   /// Signed distance at p_OQ [m], negative inside.
   double signed_distance(const Eigen::Vector3d& p_OQ) const;
@@ -71,12 +79,17 @@ class ObjectModel {
   /// What preprocessing found and did (primitives: watertight, counts of their tessellation).
   const MeshReport& report() const { return report_; }
 
+  /// The reconstruction's report for point-cloud objects, nullptr otherwise.
+  const PointCloudReport* point_cloud_report() const {
+    return point_cloud_report_ ? &*point_cloud_report_ : nullptr;
+  }
+
   /// Heap and object bytes held by this model (for a server's cache budget).
   std::size_t memory_bytes() const;
 
  private:
   ObjectModel() = default;
-  static std::shared_ptr<const ObjectModel> build_from_soup(TriangleMesh mesh, std::string name,
+  static std::shared_ptr<ObjectModel> build_from_soup(TriangleMesh mesh, std::string name,
                                                            const MeshLoadOptions& options);
 
   std::string name_;
@@ -88,6 +101,7 @@ class ObjectModel {
   AxisAlignedBox aabb_;
   OrientedBox obb_;
   MeshReport report_;
+  std::optional<PointCloudReport> point_cloud_report_;
 };
 
 }  // namespace frogger

@@ -5,3 +5,7 @@ target_link_libraries(frogger_generate_objects PRIVATE frogger_object frogger_wa
 add_executable(object_sdf_bench object_sdf_bench.cpp)
 target_link_libraries(object_sdf_bench PRIVATE frogger_object fcl benchmark::benchmark frogger_warnings)
 target_compile_definitions(object_sdf_bench PRIVATE FROGGER_SHARED_DIR="${FROGGER_SHARED_DIR}")
+
+# Registration time of a point-cloud object (issue 16's 100k points in <= 1 s on one core).
+add_executable(point_cloud_bench point_cloud_bench.cpp)
+target_link_libraries(point_cloud_bench PRIVATE frogger_object frogger_warnings)

@@ -25,3 +25,7 @@ frogger_add_test(object_mass_properties_test SOURCES mass_properties_test.cpp
   LIBS frogger_object LABELS unit)
 frogger_add_test(object_convex_pieces_fit_test SOURCES convex_pieces_fit_test.cpp
   LIBS frogger_object LABELS unit)
+# Point-cloud and depth-image objects (issue 16): kd-tree, fast winding number, marching
+# tetrahedra, normals, outliers, reconstruction vs analytic SDFs, back-projection, bad input.
+frogger_add_test(object_point_cloud_test SOURCES point_cloud_test.cpp test_helpers.cpp
+  LIBS frogger_object LABELS unit)

@@ -1,0 +1,352 @@
+#include "object/point_cloud_reconstruction.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <sstream>
+
+#include "common/error.hpp"
+#include "object/marching_tetrahedra.hpp"
+#include "object/point_kd_tree.hpp"
+#include "object/point_normals.hpp"
+#include "object/point_neighbours.hpp"
+#include "object/point_outliers.hpp"
+#include "object/point_voxel_downsample.hpp"
+#include "object/point_winding_number.hpp"
+
+namespace frogger {
+
+using Eigen::Vector3d;
+
+namespace {
+
+constexpr double kMaxCoordinate = 1.0e4;  // m, as for meshes
+constexpr double kMinExtent = 1.0e-3;     // m
+constexpr double kMaxExtent = 10.0;       // m
+constexpr int kCoarse = 4;                // fine cells per coarse cell of the evaluation grid
+
+std::string millimetres(double metres) {
+  std::ostringstream out;
+  out.precision(3);
+  out << metres * 1e3 << " mm";
+  return out.str();
+}
+
+std::string vector_text(const Vector3d& v) {
+  std::ostringstream out;
+  out << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
+  return out.str();
+}
+
+template <typename T>
+std::vector<T> select(const std::vector<T>& values, const std::vector<char>& keep) {
+  std::vector<T> out;
+  if (values.empty()) return out;
+  out.reserve(values.size());
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (keep[i]) out.push_back(values[i]);
+  }
+  return out;
+}
+
+// The winding number minus 1/2 on a grid: exactly on a coarse grid and, where a coarse cell
+// holds points (or touches one that does) or its corners disagree in sign, on the fine grid;
+// elsewhere the fine values are interpolated from the coarse corners, which all share a sign.
+ScalarGrid evaluate_field(const PointWindingNumber& winding, const std::vector<Vector3d>& points,
+                          const Vector3d& lower, double cell, const Eigen::Vector3i& coarse_cells) {
+  const Eigen::Vector3i coarse_counts = coarse_cells.array() + 1;
+  ScalarGrid grid;
+  grid.origin = lower;
+  grid.spacing = cell;
+  grid.counts = coarse_cells * kCoarse + Eigen::Vector3i::Ones();
+  const std::size_t fine_total = grid.index(0, 0, grid.counts.z());
+  grid.values.assign(fine_total, std::numeric_limits<double>::quiet_NaN());
+  std::vector<char> exact(fine_total, 0);
+  auto coarse_index = [&](int i, int j, int k) {
+    return static_cast<std::size_t>(i) +
+           static_cast<std::size_t>(coarse_counts.x()) *
+               (static_cast<std::size_t>(j) + static_cast<std::size_t>(coarse_counts.y()) * static_cast<std::size_t>(k));
+  };
+  std::vector<double> coarse(coarse_index(0, 0, coarse_counts.z()));
+  for (int k = 0; k < coarse_counts.z(); ++k) {
+    for (int j = 0; j < coarse_counts.y(); ++j) {
+      for (int i = 0; i < coarse_counts.x(); ++i) {
+        coarse[coarse_index(i, j, k)] =
+            winding.evaluate(lower + cell * kCoarse * Vector3d(i, j, k)) - 0.5;
+      }
+    }
+  }
+  auto coarse_cell_index = [&](int i, int j, int k) {
+    return static_cast<std::size_t>(i) +
+           static_cast<std::size_t>(coarse_cells.x()) *
+               (static_cast<std::size_t>(j) + static_cast<std::size_t>(coarse_cells.y()) * static_cast<std::size_t>(k));
+  };
+  std::vector<char> occupied(coarse_cell_index(0, 0, coarse_cells.z()), 0);
+  // A coarse cell holding points is refined, and so is its neighbour across a face a point
+  // lies within one fine cell of (the surface may cross into it without a coarse sign change).
+  for (const Vector3d& p : points) {
+    const Vector3d u = (p - lower) / (cell * kCoarse);
+    const Eigen::Vector3i c = u.array().floor().cast<int>();
+    Eigen::Vector3i from = c;
+    Eigen::Vector3i to = c;
+    for (int axis = 0; axis < 3; ++axis) {
+      const double fraction = u[axis] - c[axis];
+      if (fraction < 1.0 / kCoarse) from[axis] = c[axis] - 1;
+      if (fraction > 1.0 - 1.0 / kCoarse) to[axis] = c[axis] + 1;
+    }
+    for (int dk = from.z(); dk <= to.z(); ++dk) {
+      for (int dj = from.y(); dj <= to.y(); ++dj) {
+        for (int di = from.x(); di <= to.x(); ++di) {
+          const Eigen::Vector3i d(di, dj, dk);
+          if ((d.array() >= 0).all() && (d.array() < coarse_cells.array()).all()) {
+            occupied[coarse_cell_index(d.x(), d.y(), d.z())] = 1;
+          }
+        }
+      }
+    }
+  }
+  for (int k = 0; k < coarse_cells.z(); ++k) {
+    for (int j = 0; j < coarse_cells.y(); ++j) {
+      for (int i = 0; i < coarse_cells.x(); ++i) {
+        std::array<double, 8> corner;
+        bool positive = false;
+        bool negative = false;
+        for (int c = 0; c < 8; ++c) {
+          corner[c] = coarse[coarse_index(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1))];
+          (corner[c] > 0.0 ? positive : negative) = true;
+        }
+        const bool refine = occupied[coarse_cell_index(i, j, k)] || (positive && negative);
+        for (int fk = 0; fk <= kCoarse; ++fk) {
+          for (int fj = 0; fj <= kCoarse; ++fj) {
+            for (int fi = 0; fi <= kCoarse; ++fi) {
+              const int gi = i * kCoarse + fi, gj = j * kCoarse + fj, gk = k * kCoarse + fk;
+              const std::size_t index = grid.index(gi, gj, gk);
+              double& value = grid.values[index];
+              if (refine) {
+                if (!exact[index]) value = winding.evaluate(lower + cell * Vector3d(gi, gj, gk)) - 0.5;
+                exact[index] = 1;
+              } else if (std::isnan(value)) {
+                const double x = static_cast<double>(fi) / kCoarse;
+                const double y = static_cast<double>(fj) / kCoarse;
+                const double z = static_cast<double>(fk) / kCoarse;
+                double interpolated = 0.0;
+                for (int c = 0; c < 8; ++c) {
+                  interpolated += corner[c] * ((c & 1) ? x : 1 - x) * (((c >> 1) & 1) ? y : 1 - y) *
+                                  (((c >> 2) & 1) ? z : 1 - z);
+                }
+                value = interpolated;  // provisional: a refined neighbour overwrites it
+              }
+            }
+          }
+        }
+      }
+    }
+  }
+  // The grid's boundary lies a margin away from every point: outside, so the surface closes.
+  for (int k = 0; k < grid.counts.z(); ++k) {
+    for (int j = 0; j < grid.counts.y(); ++j) {
+      for (int i = 0; i < grid.counts.x(); ++i) {
+        const bool boundary = i == 0 || j == 0 || k == 0 || i + 1 == grid.counts.x() ||
+                              j + 1 == grid.counts.y() || k + 1 == grid.counts.z();
+        if (boundary) grid.values[grid.index(i, j, k)] = -0.5;
+      }
+    }
+  }
+  return grid;
+}
+
+}  // namespace
+
+void validate_point_cloud(const PointCloud& cloud, const PointCloudOptions& options, const std::string& name) {
+  require(options.neighbours >= 4 && options.neighbours <= 64,
+          name + ": neighbours must be in [4, 64], got " + std::to_string(options.neighbours));
+  require(std::isfinite(options.outlier_std_ratio) && options.outlier_std_ratio >= 0.0 &&
+              options.outlier_std_ratio <= 100.0,
+          name + ": outlier_std_ratio must be in [0, 100], got " + std::to_string(options.outlier_std_ratio));
+  require(options.grid_resolution >= 16 && options.grid_resolution <= 256,
+          name + ": grid_resolution must be in [16, 256], got " + std::to_string(options.grid_resolution));
+  require(options.min_points >= 16, name + ": min_points must be at least 16");
+  const std::size_t n = cloud.points.size();
+  require(n > 0, name + ": points is empty");
+  require(n >= options.min_points, name + ": points has " + std::to_string(n) + " points, fewer than the " +
+                                       std::to_string(options.min_points) + " a surface needs");
+  require(n <= options.max_points, name + ": points has " + std::to_string(n) + " points, more than max_points = " +
+                                       std::to_string(options.max_points));
+  Vector3d lower = Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Vector3d upper = -lower;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vector3d& p = cloud.points[i];
+    require(p.allFinite(), name + ": points[" + std::to_string(i) + "] is not finite " + vector_text(p));
+    require(p.cwiseAbs().maxCoeff() <= kMaxCoordinate,
+            name + ": points[" + std::to_string(i) + "] " + vector_text(p) +
+                " lies more than 10 km from the origin (coordinates are metres)");
+    lower = lower.cwiseMin(p);
+    upper = upper.cwiseMax(p);
+  }
+  const double extent = (upper - lower).maxCoeff();
+  require(extent >= kMinExtent && extent <= kMaxExtent,
+          name + ": points span " + std::to_string(extent) +
+              " m, outside [0.001, 10] m (coordinates are metres; is the cloud in mm, or one point repeated?)");
+  require(cloud.normals.empty() || cloud.normals.size() == n,
+          name + ": normals has " + std::to_string(cloud.normals.size()) + " entries, expected 0 or one per point (" +
+              std::to_string(n) + ")");
+  for (std::size_t i = 0; i < cloud.normals.size(); ++i) {
+    const Vector3d& v = cloud.normals[i];
+    require(v.allFinite() && v.norm() > 1e-12,
+            name + ": normals[" + std::to_string(i) + "] " + vector_text(v) + " is not a finite nonzero vector");
+  }
+  require(cloud.viewpoints.size() <= options.max_viewpoints,
+          name + ": viewpoints has " + std::to_string(cloud.viewpoints.size()) + " entries, more than " +
+              std::to_string(options.max_viewpoints));
+  for (std::size_t i = 0; i < cloud.viewpoints.size(); ++i) {
+    const Vector3d& v = cloud.viewpoints[i];
+    require(v.allFinite() && v.cwiseAbs().maxCoeff() <= kMaxCoordinate,
+            name + ": viewpoints[" + std::to_string(i) + "] " + vector_text(v) +
+                " is not finite or lies more than 10 km from the origin");
+  }
+  require(cloud.view_of_point.empty() || cloud.view_of_point.size() == n,
+          name + ": view_of_point has " + std::to_string(cloud.view_of_point.size()) +
+              " entries, expected 0 or one per point (" + std::to_string(n) + ")");
+  for (std::size_t i = 0; i < cloud.view_of_point.size(); ++i) {
+    const std::int32_t v = cloud.view_of_point[i];
+    require(v >= 0 && static_cast<std::size_t>(v) < cloud.viewpoints.size(),
+            name + ": view_of_point[" + std::to_string(i) + "] = " + std::to_string(v) + " names no viewpoint (" +
+                std::to_string(cloud.viewpoints.size()) + " given)");
+  }
+}
+
+TriangleMesh reconstruct_point_cloud(const PointCloud& cloud, const PointCloudOptions& options,
+                                     const std::string& name, PointCloudReport& report,
+                                     std::vector<std::string>& warnings) {
+  validate_point_cloud(cloud, options, name);
+  const auto start = std::chrono::steady_clock::now();
+  const int k = options.neighbours;
+  report = PointCloudReport{};
+  report.input_points = cloud.points.size();
+  report.viewpoints = cloud.viewpoints.size();
+
+  // 1. Voxel averaging at the grid's cell, sized by a robust extent (1st to 99th percentile per
+  // axis) so a few stray points far away do not coarsen the grid.
+  const std::size_t n = cloud.points.size();
+  Vector3d raw_lower = Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Vector3d raw_upper = -raw_lower;
+  for (const Vector3d& p : cloud.points) {
+    raw_lower = raw_lower.cwiseMin(p);
+    raw_upper = raw_upper.cwiseMax(p);
+  }
+  double robust_extent = 0.0;
+  {
+    std::vector<double> coordinate(n);
+    for (int axis = 0; axis < 3; ++axis) {
+      for (std::size_t i = 0; i < n; ++i) coordinate[i] = cloud.points[i][axis];
+      const auto low = static_cast<std::ptrdiff_t>(0.01 * static_cast<double>(n - 1));
+      const auto high = static_cast<std::ptrdiff_t>(0.99 * static_cast<double>(n - 1));
+      std::nth_element(coordinate.begin(), coordinate.begin() + low, coordinate.end());
+      const double lo = coordinate[static_cast<std::size_t>(low)];
+      std::nth_element(coordinate.begin(), coordinate.begin() + high, coordinate.end());
+      robust_extent = std::max(robust_extent, coordinate[static_cast<std::size_t>(high)] - lo);
+    }
+  }
+  const double raw_extent = (raw_upper - raw_lower).maxCoeff();
+  const double voxel = std::max(robust_extent / options.grid_resolution, raw_extent / 1.0e6);
+  DownsampledCloud samples = voxel_downsample(cloud, raw_lower, voxel);
+  std::vector<Vector3d> points = std::move(samples.cloud.points);
+  std::vector<Vector3d> normals = std::move(samples.cloud.normals);
+  std::vector<std::int32_t> view_of_point = std::move(samples.cloud.view_of_point);
+  std::vector<std::uint32_t> weight = std::move(samples.weight);
+
+  // 2. Outliers, on the samples (an isolated return stays an isolated sample).
+  std::optional<PointKdTree> tree(std::in_place, points);
+  NeighbourLists neighbours = find_neighbours(*tree, points, k);
+  const std::vector<char> keep = statistical_inliers(neighbours, options.outlier_std_ratio);
+  if (std::find(keep.begin(), keep.end(), 0) != keep.end()) {
+    for (std::size_t i = 0; i < keep.size(); ++i) {
+      if (!keep[i]) report.outliers_removed += weight[i];
+    }
+    points = select(points, keep);
+    normals = select(normals, keep);
+    view_of_point = select(view_of_point, keep);
+    weight = select(weight, keep);
+    require(points.size() >= 4 * static_cast<std::size_t>(k),
+            name + ": only " + std::to_string(points.size()) + " samples remain after removing " +
+                std::to_string(report.outliers_removed) + " outlier points, too few for a surface");
+    tree.emplace(points);
+    neighbours = find_neighbours(*tree, points, k);
+  }
+  report.points_used = n - report.outliers_removed;
+  report.samples = points.size();
+  require(report.points_used >= options.min_points,
+          name + ": only " + std::to_string(report.points_used) + " points remain after removing " +
+              std::to_string(report.outliers_removed) + " outliers, fewer than " + std::to_string(options.min_points));
+  require(points.size() >= 2 * static_cast<std::size_t>(k),
+          name + ": the points fall into only " + std::to_string(points.size()) +
+              " grid cells (a line or a tiny patch?): too few for a surface");
+  if (report.outliers_removed * 10 > n) {
+    warnings.push_back(name + ": " + std::to_string(report.outliers_removed) + " of " + std::to_string(n) +
+                       " points were removed as outliers");
+  }
+
+  // 3. Normals and their signs.
+  if (normals.empty()) {
+    report.normals_estimated = true;
+    normals = estimate_pca_normals(points, neighbours);
+    if (!cloud.viewpoints.empty()) {
+      orient_toward_viewpoints(points, cloud.viewpoints, view_of_point, normals);
+    } else {
+      orient_by_propagation(points, neighbours, normals);
+      warnings.push_back(name +
+                         ": no normals and no viewpoints: normal signs were propagated from the topmost "
+                         "point; an inside-out result shows as large distances in the report");
+    }
+  }
+
+  // Patch areas: k neighbours within distance d_k cover about pi d_k^2 of surface.
+  std::vector<double> areas(points.size());
+  std::vector<double> nearest(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const int found = neighbours.count(i);
+    areas[i] = found > 0 ? std::numbers::pi * neighbours.squared_distance_at(i, found - 1) / found : 0.0;
+    nearest[i] = found > 0 ? std::sqrt(neighbours.squared_distance_at(i, 0)) : 0.0;
+  }
+  std::nth_element(nearest.begin(), nearest.begin() + static_cast<std::ptrdiff_t>(nearest.size() / 2), nearest.end());
+  report.point_spacing = nearest[nearest.size() / 2];
+
+  // 4. The winding number on a grid with a margin around the points, and its 1/2 level.
+  Vector3d lower = Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Vector3d upper = -lower;
+  for (const Vector3d& p : points) {
+    lower = lower.cwiseMin(p);
+    upper = upper.cwiseMax(p);
+  }
+  const double extent = (upper - lower).maxCoeff();
+  const double cell = extent / options.grid_resolution;
+  const double margin = 0.1 * extent + 2.0 * cell;
+  const Vector3d grid_lower = lower - Vector3d::Constant(margin);
+  const Eigen::Vector3i coarse_cells =
+      (((upper - lower).array() + 2.0 * margin) / (cell * kCoarse)).ceil().cast<int>().max(1);
+  report.grid_cell = cell;
+  const PointWindingNumber winding(*tree, normals, areas);
+  const ScalarGrid grid = evaluate_field(winding, points, grid_lower, cell, coarse_cells);
+  TriangleMesh mesh = marching_tetrahedra(grid);
+  require(!mesh.faces.empty(), name + ": the reconstruction is empty (the normals may point inward)");
+  report.reconstruction_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  if (cloud.viewpoints.size() == 1) {
+    warnings.push_back(name +
+                       ": single view: the side the camera did not see is closed by the reconstruction's "
+                       "smoothest surface, not observed; grasps touching it are a guess");
+  }
+  if (report.points_used < 1000 || report.point_spacing > extent / 30.0) {
+    warnings.push_back(name + ": sparse cloud: " + std::to_string(report.points_used) + " points, median spacing " +
+                       millimetres(report.point_spacing) + " on an object " + millimetres(extent) +
+                       " long; features smaller than a few spacings are lost");
+  }
+  return mesh;
+}
+
+}  // namespace frogger

@@ -1,0 +1,33 @@
+#pragma once
+// Normals of a point cloud: the least-variance direction of each point's k nearest neighbours
+// (principal component analysis), then a consistent outward sign, either toward the camera
+// that saw the point or, without cameras, propagated along a minimum spanning tree of the
+// neighbour graph whose edges cost 1 - |n_i . n_j| (Hoppe et al. 1992), so the sign travels
+// across flat regions first and across sharp creases last.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "object/point_neighbours.hpp"
+
+namespace frogger {
+
+/// Unit normals (sign arbitrary) from the covariance of each point and its neighbours.
+std::vector<Eigen::Vector3d> estimate_pca_normals(const std::vector<Eigen::Vector3d>& points,
+                                                  const NeighbourLists& neighbours);
+
+/// Flips each normal to face its viewpoint: viewpoints[view_of_point[i]], or with
+/// `view_of_point` empty the nearest viewpoint (on a convex patch the camera that saw a point
+/// is on its side; the nearer camera of two opposite ones is).
+void orient_toward_viewpoints(const std::vector<Eigen::Vector3d>& points,
+                              const std::vector<Eigen::Vector3d>& viewpoints,
+                              const std::vector<std::int32_t>& view_of_point,
+                              std::vector<Eigen::Vector3d>& normals);
+
+/// Consistent signs without viewpoints: in each connected part of the k-neighbour graph the
+/// topmost point (largest z) faces +z and the sign spreads along the minimum spanning tree.
+void orient_by_propagation(const std::vector<Eigen::Vector3d>& points, const NeighbourLists& neighbours,
+                           std::vector<Eigen::Vector3d>& normals);
+
+}  // namespace frogger

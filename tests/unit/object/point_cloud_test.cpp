@@ -1,0 +1,339 @@
+// Point-cloud objects: the kd-tree against brute force, the fast winding number against its
+// plain sum and the analytic inside/outside, marching tetrahedra against an analytic sphere,
+// normal estimation and orientation, the whole reconstruction against the analytic SDF of
+// sampled spheres and boxes, and bad input.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "common/error.hpp"
+#include "object/marching_tetrahedra.hpp"
+#include "object/object_model.hpp"
+#include "object/point_cloud_reconstruction.hpp"
+#include "object/point_kd_tree.hpp"
+#include "object/point_neighbours.hpp"
+#include "object/point_normals.hpp"
+#include "object/point_outliers.hpp"
+#include "object/point_winding_number.hpp"
+#include "object/primitive.hpp"
+#include "test_helpers.hpp"
+
+namespace frogger {
+namespace {
+
+using Eigen::Vector3d;
+
+// Uniform samples of a sphere of `radius` at `centre` with outward normals.
+void sample_sphere(std::mt19937_64& rng, const Vector3d& centre, double radius, std::size_t n,
+                   std::vector<Vector3d>& points, std::vector<Vector3d>& normals) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vector3d u = test::random_direction(rng);
+    points.push_back(centre + radius * u);
+    normals.push_back(u);
+  }
+}
+
+// Uniform samples of the surface of a box of full `size` centred at the origin (by area).
+void sample_box(std::mt19937_64& rng, const Vector3d& size, std::size_t n, std::vector<Vector3d>& points,
+                std::vector<Vector3d>& normals) {
+  const Vector3d half = 0.5 * size;
+  const std::array<double, 3> face_area = {size.y() * size.z(), size.x() * size.z(), size.x() * size.y()};
+  const double total = 2.0 * (face_area[0] + face_area[1] + face_area[2]);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    double pick = unit(rng) * total;
+    int axis = 0;
+    while (axis < 2 && pick > 2.0 * face_area[axis]) pick -= 2.0 * face_area[axis++];
+    const double sign = unit(rng) < 0.5 ? -1.0 : 1.0;
+    Vector3d p = test::random_point(rng, half);
+    p[axis] = sign * half[axis];
+    points.push_back(p);
+    normals.push_back(sign * Vector3d::Unit(axis));
+  }
+}
+
+double box_sdf(const Vector3d& p, const Vector3d& half) {
+  const Vector3d q = p.cwiseAbs() - half;
+  return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
+}
+
+TEST(PointKdTree, KNearestMatchesBruteForce) {
+  std::mt19937_64 rng(1);
+  std::vector<Vector3d> points;
+  for (int i = 0; i < 3000; ++i) points.push_back(test::random_point(rng, Vector3d(0.1, 0.05, 0.02)));
+  points.push_back(points[7]);  // a duplicate
+  const PointKdTree tree(points);
+  std::vector<PointKdTree::Neighbour> found(12);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Vector3d q = test::random_point(rng, Vector3d(0.12, 0.06, 0.03));
+    const auto skip = static_cast<std::int32_t>(trial % 5 == 0 ? trial : -1);
+    ASSERT_EQ(tree.k_nearest(q, 12, skip, found), 12);
+    std::vector<double> brute;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (static_cast<std::int32_t>(i) != skip) brute.push_back((points[i] - q).squaredNorm());
+    }
+    std::sort(brute.begin(), brute.end());
+    for (int m = 0; m < 12; ++m) {
+      EXPECT_DOUBLE_EQ(found[m].squared_distance, brute[m]);
+      EXPECT_DOUBLE_EQ((points[found[m].index] - q).squaredNorm(), found[m].squared_distance);
+      EXPECT_NE(found[m].index, skip);
+    }
+  }
+  // Fewer points than asked for.
+  const PointKdTree small(std::vector<Vector3d>{Vector3d::Zero(), Vector3d::UnitX()});
+  EXPECT_EQ(small.k_nearest(Vector3d::Zero(), 5, -1, found), 2);
+}
+
+TEST(PointWindingNumber, HierarchyMatchesPlainSumAndSeparatesInsideFromOutside) {
+  std::mt19937_64 rng(2);
+  std::vector<Vector3d> points, normals;
+  const double radius = 0.05;
+  sample_sphere(rng, Vector3d::Zero(), radius, 20000, points, normals);
+  const PointKdTree tree(points);
+  // Equal patch areas summing to the sphere's area.
+  const std::vector<double> areas(points.size(), 4.0 * std::numbers::pi * radius * radius / points.size());
+  const PointWindingNumber winding(tree, normals, areas);
+  for (int trial = 0; trial < 100; ++trial) {
+    const Vector3d q = test::random_point(rng, Vector3d::Constant(0.1));
+    const double exact = winding.evaluate_exact(q);
+    // The far field drops the softening and the second-order terms: up to ~0.02 next to the
+    // surface, where w climbs from 0 to 1 within a few point spacings, so the 1/2 level moves by
+    // a small fraction of a spacing.
+    EXPECT_NEAR(winding.evaluate(q), exact, 0.03) << q.transpose();
+    const double r = q.norm();
+    // Away from the surface (more than a few point spacings), the winding number is 1 or 0.
+    if (r < radius - 0.005) {
+      EXPECT_NEAR(exact, 1.0, 0.03);
+    }
+    if (r > radius + 0.005) {
+      EXPECT_NEAR(exact, 0.0, 0.03);
+    }
+  }
+}
+
+TEST(MarchingTetrahedra, SphereLevelSetIsClosedAndOnTheSphere) {
+  ScalarGrid grid;
+  const double radius = 0.037;
+  grid.spacing = 0.004;
+  grid.origin = Vector3d::Constant(-0.05);
+  grid.counts = Eigen::Vector3i::Constant(26);
+  for (int k = 0; k < 26; ++k) {
+    for (int j = 0; j < 26; ++j) {
+      for (int i = 0; i < 26; ++i) {
+        grid.values.push_back(radius - (grid.origin + grid.spacing * Vector3d(i, j, k)).norm());
+      }
+    }
+  }
+  const TriangleMesh mesh = marching_tetrahedra(grid);
+  ASSERT_GT(mesh.faces.size(), 1000u);
+  // Linear interpolation of a smooth field along a cell edge: the vertex lies within
+  // O(h^2 / R) of the sphere.
+  for (const Vector3d& v : mesh.vertices) EXPECT_NEAR(v.norm(), radius, grid.spacing * grid.spacing / radius);
+  const auto model = ObjectModel::from_mesh(mesh, "marching sphere");
+  EXPECT_TRUE(model->report().watertight);
+  EXPECT_FALSE(model->report().orientation_flipped);
+  const double volume = 4.0 / 3.0 * std::numbers::pi * std::pow(radius, 3);
+  EXPECT_NEAR(model->mass_properties().volume, volume, 0.02 * volume);
+}
+
+TEST(PointNormals, PcaNormalsOrientedTowardViewpointsAndByPropagation) {
+  std::mt19937_64 rng(3);
+  std::vector<Vector3d> points, truth;
+  sample_sphere(rng, Vector3d(0.2, 0.0, 0.1), 0.04, 5000, points, truth);
+  const PointKdTree tree(points);
+  const NeighbourLists neighbours = find_neighbours(tree, points, 16);
+  const std::vector<Vector3d> raw = estimate_pca_normals(points, neighbours);
+  for (std::size_t i = 0; i < points.size(); ++i) EXPECT_GT(std::abs(raw[i].dot(truth[i])), 0.97);
+  // Propagation: every sign outward.
+  std::vector<Vector3d> propagated = raw;
+  orient_by_propagation(points, neighbours, propagated);
+  std::size_t outward = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) outward += propagated[i].dot(truth[i]) > 0.0;
+  EXPECT_EQ(outward, points.size());
+  // Viewpoints: six cameras around; each point assigned to the camera that sees it.
+  std::vector<Vector3d> cameras;
+  for (int axis = 0; axis < 3; ++axis) {
+    for (const double s : {-1.0, 1.0}) cameras.push_back(Vector3d(0.2, 0.0, 0.1) + s * 0.5 * Vector3d::Unit(axis));
+  }
+  std::vector<Vector3d> viewed = raw;
+  orient_toward_viewpoints(points, cameras, {}, viewed);
+  outward = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) outward += viewed[i].dot(truth[i]) > 0.0;
+  EXPECT_EQ(outward, points.size());
+}
+
+TEST(PointOutliers, StrayPointsAreRemovedSurfacePointsKept) {
+  std::mt19937_64 rng(4);
+  std::vector<Vector3d> points, normals;
+  sample_sphere(rng, Vector3d::Zero(), 0.05, 4000, points, normals);
+  for (int i = 0; i < 20; ++i) points.push_back(0.3 * test::random_direction(rng));  // far strays
+  const PointKdTree tree(points);
+  const std::vector<char> keep = statistical_inliers(find_neighbours(tree, points, 16), 3.0);
+  std::size_t kept_surface = 0;
+  for (std::size_t i = 0; i < 4000; ++i) kept_surface += keep[i];
+  for (std::size_t i = 4000; i < points.size(); ++i) EXPECT_FALSE(keep[i]) << i;
+  EXPECT_GT(kept_surface, 3950u);
+}
+
+// Tests reconstruct on a coarser grid than the default (48 cells along the longest side, not
+// 96) to stay short under sanitizers; bounds are stated for that grid.
+PointCloudOptions test_options() {
+  PointCloudOptions options;
+  options.grid_resolution = 48;
+  return options;
+}
+
+// The reconstruction of a sampled sphere follows the analytic SDF within half a grid cell.
+TEST(PointCloudObject, SphereCloudReconstructsTheSphere) {
+  std::mt19937_64 rng(5);
+  const double radius = 0.05;
+  const Vector3d centre(0.01, -0.02, 0.3);
+  PointCloud cloud;
+  std::vector<Vector3d> normals;
+  sample_sphere(rng, centre, radius, 8000, cloud.points, normals);
+  for (const bool with_normals : {false, true}) {
+    if (with_normals) cloud.normals = normals;
+    const auto model = ObjectModel::from_point_cloud(cloud, test_options());
+    ASSERT_TRUE(model->point_cloud_report() != nullptr);
+    const PointCloudReport* report = model->point_cloud_report();
+    EXPECT_TRUE(model->report().watertight);
+    EXPECT_EQ(report->input_points, 8000u);
+    EXPECT_EQ(report->points_used + report->outliers_removed, 8000u);
+    EXPECT_EQ(report->normals_estimated, !with_normals);
+    const double cell = report->grid_cell;
+    EXPECT_LT(report->distance_median, 0.1 * cell);
+    EXPECT_LT(report->distance_p95, 0.3 * cell);
+    EXPECT_NEAR(cell, 2.0 * radius / 48.0, 1e-4);
+    for (int trial = 0; trial < 300; ++trial) {
+      const Vector3d p = centre + test::random_point(rng, Vector3d::Constant(0.08));
+      const double truth = (p - centre).norm() - radius;
+      if (std::abs(truth) > 0.02) continue;  // the refiner's band
+      EXPECT_NEAR(model->signed_distance(p), truth, 0.5 * cell) << p.transpose();
+    }
+    const double volume = 4.0 / 3.0 * std::numbers::pi * std::pow(radius, 3);
+    EXPECT_NEAR(model->mass_properties().volume, volume, 0.03 * volume);
+  }
+}
+
+TEST(PointCloudObject, BoxCloudWithNoiseReconstructsTheBoxAwayFromEdges) {
+  std::mt19937_64 rng(6);
+  const Vector3d size(0.08, 0.06, 0.04);
+  PointCloud cloud;
+  std::vector<Vector3d> normals;
+  sample_box(rng, size, 12000, cloud.points, normals);
+  std::normal_distribution<double> noise(0.0, 0.001);
+  for (Vector3d& p : cloud.points) p += Vector3d(noise(rng), noise(rng), noise(rng));
+  const auto model = ObjectModel::from_point_cloud(cloud, test_options());
+  EXPECT_TRUE(model->report().watertight);
+  const PointCloudReport* report_pointer = model->point_cloud_report();
+  ASSERT_TRUE(report_pointer != nullptr);
+  const PointCloudReport& report = *report_pointer;
+  // 1 mm noise per axis: points lie ~1 mm from the surface (the normal component's |N(0,1)|
+  // median is 0.67 mm) and the surface averages over them.
+  EXPECT_LT(report.distance_median, 1.0e-3);
+  EXPECT_LT(report.distance_p95, 2.5e-3);
+  // Away from edges and corners (more than 8 mm), within 1.5 mm of the analytic box.
+  const Vector3d half = 0.5 * size;
+  int checked = 0;
+  for (int trial = 0; trial < 2000 && checked < 200; ++trial) {
+    const Vector3d p = test::random_point(rng, half + Vector3d::Constant(0.01));
+    const Vector3d to_faces = half - p.cwiseAbs();
+    std::array<double, 3> sorted = {std::abs(to_faces[0]), std::abs(to_faces[1]), std::abs(to_faces[2])};
+    std::sort(sorted.begin(), sorted.end());
+    if (sorted[1] < 0.008 || sorted[0] > 0.006) continue;  // near one face only
+    ++checked;
+    EXPECT_NEAR(model->signed_distance(p), box_sdf(p, half), 1.5e-3) << p.transpose();
+  }
+  EXPECT_GT(checked, 50);
+}
+
+// One camera sees the upper half of a sphere: the reconstruction closes it, warns, and the
+// seen side still follows the sphere.
+TEST(PointCloudObject, SingleViewIsClosedAndWarned) {
+  std::mt19937_64 rng(7);
+  const double radius = 0.04;
+  PointCloud cloud;
+  std::vector<Vector3d> all, normals;
+  sample_sphere(rng, Vector3d::Zero(), radius, 8000, all, normals);
+  for (const Vector3d& p : all) {
+    if (p.z() > 0.0) cloud.points.push_back(p);
+  }
+  cloud.viewpoints = {Vector3d(0.0, 0.0, 0.5)};
+  const auto model = ObjectModel::from_point_cloud(cloud, test_options());
+  EXPECT_TRUE(model->report().watertight);
+  bool warned = false;
+  for (const std::string& w : model->report().warnings) warned |= w.find("single view") != std::string::npos;
+  EXPECT_TRUE(warned);
+  for (int trial = 0; trial < 100; ++trial) {
+    Vector3d u = test::random_direction(rng);
+    u.z() = std::abs(u.z()) + 0.6;  // on the seen side, 30 degrees or more above the rim
+    u.normalize();
+    const Vector3d p = radius * u;
+    EXPECT_LT(std::abs(model->signed_distance(p)), 0.75 * model->point_cloud_report()->grid_cell) << p.transpose();
+  }
+  EXPECT_LT(model->signed_distance(Vector3d(0.0, 0.0, 0.02)), 0.0);  // a solid under the cap
+}
+
+TEST(PointCloudObject, BadInputNamesTheFieldAndTheReason) {
+  std::mt19937_64 rng(8);
+  PointCloud good;
+  std::vector<Vector3d> normals;
+  sample_sphere(rng, Vector3d::Zero(), 0.05, 500, good.points, normals);
+  auto expect_error = [](const PointCloud& cloud, const PointCloudOptions& options, const std::string& needle) {
+    try {
+      ObjectModel::from_point_cloud(cloud, options);
+      ADD_FAILURE() << "no error; expected one containing '" << needle << "'";
+    } catch (const InputError& error) {
+      EXPECT_NE(std::string(error.what()).find(needle), std::string::npos) << error.what();
+    }
+  };
+  const PointCloudOptions options;
+  expect_error(PointCloud{}, options, "points is empty");
+  PointCloud few;
+  few.points.assign(good.points.begin(), good.points.begin() + 50);
+  expect_error(few, options, "fewer than the 100");
+  PointCloud nan = good;
+  nan.points[17].y() = std::numeric_limits<double>::quiet_NaN();
+  expect_error(nan, options, "points[17] is not finite");
+  PointCloud far = good;
+  far.points[3].x() = 2e4;
+  expect_error(far, options, "points[3]");
+  PointCloud millimetres = good;
+  for (Vector3d& p : millimetres.points) p *= 1000.0;
+  expect_error(millimetres, options, "outside [0.001, 10] m");
+  PointCloud one_point = good;
+  for (Vector3d& p : one_point.points) p = Vector3d(0.1, 0.2, 0.3);
+  expect_error(one_point, options, "outside [0.001, 10] m");
+  PointCloud wrong_normals = good;
+  wrong_normals.normals.assign(10, Vector3d::UnitZ());
+  expect_error(wrong_normals, options, "normals has 10 entries");
+  PointCloud zero_normal = good;
+  zero_normal.normals = normals;
+  zero_normal.normals[4].setZero();
+  expect_error(zero_normal, options, "normals[4]");
+  PointCloud bad_view = good;
+  bad_view.viewpoints = {Vector3d::Constant(std::numeric_limits<double>::infinity())};
+  expect_error(bad_view, options, "viewpoints[0]");
+  PointCloud bad_index = good;
+  bad_index.viewpoints = {Vector3d::UnitZ()};
+  bad_index.view_of_point.assign(good.points.size(), 0);
+  bad_index.view_of_point[9] = 1;
+  expect_error(bad_index, options, "view_of_point[9] = 1 names no viewpoint");
+  PointCloudOptions too_many;
+  too_many.max_points = 400;
+  expect_error(good, too_many, "more than max_points");
+  PointCloudOptions resolution;
+  resolution.grid_resolution = 10000;
+  expect_error(good, resolution, "grid_resolution");
+  PointCloudOptions neighbours;
+  neighbours.neighbours = 1;
+  expect_error(good, neighbours, "neighbours");
+}
+
+}  // namespace
+}  // namespace frogger
