@@ -97,6 +97,15 @@ std::size_t upload_bytes(const RobotSource& source) {
 }
 
 std::size_t upload_bytes(const ObjectSource& source) {
+  if (const auto* cloud = std::get_if<PointCloudObjectSource>(&source)) {
+    return vector_bytes(cloud->cloud.points) + vector_bytes(cloud->cloud.normals) +
+           vector_bytes(cloud->cloud.viewpoints) + vector_bytes(cloud->cloud.view_of_point);
+  }
+  if (const auto* depth = std::get_if<DepthObjectSource>(&source)) {
+    std::size_t bytes = 0;
+    for (const DepthView& view : depth->views) bytes += sizeof(DepthView) + vector_bytes(view.depth) + vector_bytes(view.mask);
+    return bytes;
+  }
   const auto* mesh = std::get_if<MeshObjectSource>(&source);
   if (mesh == nullptr) return sizeof(Primitive);
   std::size_t bytes = mesh->bytes.size();
@@ -180,6 +189,24 @@ auto retrying_cancelled_builds(const CancelCheck& cancelled, Register&& attempt)
   }
 }
 
+void hash_options(ContentHasher& hasher, const PointCloudOptions& options) {
+  hasher.add_uint(static_cast<std::uint64_t>(options.grid_resolution));
+  hasher.add_uint(static_cast<std::uint64_t>(options.neighbours));
+  hasher.add_double(options.outlier_std_ratio);
+}
+
+// Peak memory of a point-cloud reconstruction and the model it builds, before the triangle
+// count is known: ~200 bytes per input point (samples, kd-tree, neighbour lists, normals),
+// 9 per grid vertex (value and flag; the grid spans the cloud plus margins, 1.25 * resolution
+// per side at most), and the model of a closed surface of ~30 resolution^2 triangles at the
+// ~330 bytes per triangle measured for these meshes (tests/bench/object/point_cloud_bench).
+std::size_t estimate_point_cloud_build_bytes(std::size_t points, const PointCloudOptions& options) {
+  const auto side = static_cast<std::size_t>(1.25 * options.grid_resolution + 8);
+  const auto triangles = static_cast<std::size_t>(30) * static_cast<std::size_t>(options.grid_resolution) *
+                         static_cast<std::size_t>(options.grid_resolution);
+  return 200 * points + 9 * side * side * side + 330 * triangles;
+}
+
 bool model_in_use(const std::variant<CachedRobot, CachedObject>& value) {
   return std::visit([](const auto& entry) { return entry.model.use_count() > 1; }, value);
 }
@@ -197,6 +224,44 @@ std::string robot_content_id(const RobotSource& source) {
 }
 
 std::string object_content_id(const ObjectSource& source) {
+  if (const auto* cloud = std::get_if<PointCloudObjectSource>(&source)) {
+    ContentHasher hasher("frogger.object.point_cloud.v1");
+    const PointCloud& c = cloud->cloud;
+    hasher.add_uint(c.points.size());
+    for (const Eigen::Vector3d& p : c.points) hash_vector(hasher, p);
+    hasher.add_uint(c.normals.size());
+    for (const Eigen::Vector3d& n : c.normals) hash_vector(hasher, n);
+    hasher.add_uint(c.viewpoints.size());
+    for (const Eigen::Vector3d& v : c.viewpoints) hash_vector(hasher, v);
+    hasher.add_uint(c.view_of_point.size());
+    for (const std::int32_t v : c.view_of_point) hasher.add_uint(static_cast<std::uint64_t>(v));
+    hash_options(hasher, cloud->options);
+    return hasher.finish_id();
+  }
+  if (const auto* depth = std::get_if<DepthObjectSource>(&source)) {
+    ContentHasher hasher("frogger.object.depth.v1");
+    hasher.add_uint(depth->views.size());
+    for (const DepthView& view : depth->views) {
+      hasher.add_uint(static_cast<std::uint64_t>(view.width)).add_uint(static_cast<std::uint64_t>(view.height));
+      // The float bit patterns (distinct NaN payloads give distinct ids: a duplicate entry at
+      // worst, never a wrong one).
+      hasher.add_bytes(std::string_view(reinterpret_cast<const char*>(view.depth.data()),
+                                        view.depth.size() * sizeof(float)));
+      hasher.add_double(view.intrinsics.fx).add_double(view.intrinsics.fy);
+      hasher.add_double(view.intrinsics.cx).add_double(view.intrinsics.cy);
+      for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 4; ++c) hasher.add_double(view.X_WC.matrix()(r, c));
+      }
+      hasher.add_bytes(std::string_view(reinterpret_cast<const char*>(view.mask.data()), view.mask.size()));
+    }
+    hasher.add_uint(depth->crop ? 1 : 0);
+    if (depth->crop) {
+      hash_vector(hasher, depth->crop->lower);
+      hash_vector(hasher, depth->crop->upper);
+    }
+    hash_options(hasher, depth->options);
+    return hasher.finish_id();
+  }
   if (const auto* mesh = std::get_if<MeshObjectSource>(&source)) {
     ContentHasher hasher("frogger.object.mesh.v1");
     hasher.add_bytes(mesh->bytes).add_bytes(normalize_format_hint(mesh->format));
@@ -310,6 +375,24 @@ Registration<CachedObject> ModelRegistry::register_object(const ObjectSource& so
         // Stage 3: the convex pieces.
         check_cancelled(cancelled, "object");
         entry.convex_pieces = std::make_shared<const std::vector<ConvexPiece>>(read_convex_pieces(*mesh, cancelled));
+      } else if (std::holds_alternative<PointCloudObjectSource>(source) ||
+                 std::holds_alternative<DepthObjectSource>(source)) {
+        const std::size_t upload = upload_bytes(source);
+        reservation.hold(upload, "its upload");
+        check_cancelled(cancelled, "object");
+        const auto* given = std::get_if<PointCloudObjectSource>(&source);
+        const auto* depth = std::get_if<DepthObjectSource>(&source);
+        // Depth images: back-projected first (cheap), then reconstructed like a cloud.
+        std::optional<PointCloud> projected;
+        if (depth != nullptr) projected = back_project_depth(depth->views, depth->crop, "depth");
+        const PointCloud& cloud = given != nullptr ? given->cloud : *projected;
+        const PointCloudOptions& options = given != nullptr ? given->options : depth->options;
+        reservation.hold(std::min(cache_.budget_bytes(),
+                                  upload + estimate_point_cloud_build_bytes(cloud.points.size(), options)),
+                         "its reconstruction");
+        check_cancelled(cancelled, "object");
+        entry.name = given != nullptr ? "point_cloud" : "depth";
+        entry.model = ObjectModel::from_point_cloud(cloud, options, 150.0, entry.name);
       } else {
         reservation.hold(sizeof(Primitive), "its upload");
         const Primitive& primitive = std::get<Primitive>(source);

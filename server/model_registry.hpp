@@ -20,7 +20,9 @@
 
 #include "memory_estimates.hpp"
 #include "model_cache.hpp"
+#include "object/depth_image.hpp"
 #include "object/object_model.hpp"
+#include "object/point_cloud.hpp"
 #include "object/primitive.hpp"
 #include "object/primitive_mesh.hpp"
 #include "robot/robot_model.hpp"
@@ -57,13 +59,27 @@ struct MeshObjectSource : MeshFileSource {
   std::vector<MeshFileSource> convex_pieces;
 };
 
-using ObjectSource = std::variant<MeshObjectSource, Primitive>;
+/// An observed object: a point cloud in O and how to reconstruct it.
+struct PointCloudObjectSource {
+  PointCloud cloud;
+  PointCloudOptions options;
+};
+
+/// Depth images (their world frame W becomes O), an optional crop box in W, and the options.
+struct DepthObjectSource {
+  std::vector<DepthView> views;
+  std::optional<AxisAlignedBox> crop;
+  PointCloudOptions options;
+};
+
+using ObjectSource = std::variant<MeshObjectSource, Primitive, PointCloudObjectSource, DepthObjectSource>;
 
 /// The content id of a robot: sha256 over URDF, hand spec and the (filename, bytes) pairs
 /// sorted by filename.
 std::string robot_content_id(const RobotSource& source);
 /// The content id of an object: sha256 over (bytes, normalized format, scale) — and each convex
-/// piece's, when there are any — or over the primitive's shape and dimensions.
+/// piece's, when there are any — over the primitive's shape and dimensions, or over the point
+/// cloud's (depth images') values and the reconstruction options.
 std::string object_content_id(const ObjectSource& source);
 
 /// Estimated resident bytes of a robot model (links, joints, collision hulls and their FCL

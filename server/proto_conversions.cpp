@@ -292,8 +292,105 @@ RobotSource to_robot_source(const v1::RegisterRobotRequest& request) {
   return source;
 }
 
+namespace {
+
+PointCloudOptions to_reconstruction_options(const v1::ReconstructionOptions& options, const std::string& field) {
+  PointCloudOptions out;
+  if (options.has_grid_resolution()) {
+    require(options.grid_resolution() >= 16 && options.grid_resolution() <= 256,
+            field + ".grid_resolution: must be in [16, 256], got " + std::to_string(options.grid_resolution()));
+    out.grid_resolution = static_cast<int>(options.grid_resolution());
+  }
+  if (options.has_neighbours()) {
+    require(options.neighbours() >= 4 && options.neighbours() <= 64,
+            field + ".neighbours: must be in [4, 64], got " + std::to_string(options.neighbours()));
+    out.neighbours = static_cast<int>(options.neighbours());
+  }
+  if (options.has_outlier_std_ratio()) {
+    out.outlier_std_ratio = in_range(options.outlier_std_ratio(), 0.0, 100.0, field + ".outlier_std_ratio", "");
+  }
+  return out;
+}
+
+// 3 N flattened values to N vectors; finiteness and ranges are the engine's to check (it names
+// the point), the count is checked here.
+std::vector<Eigen::Vector3d> to_points(const google::protobuf::RepeatedField<double>& values, const std::string& field,
+                                       std::size_t max_points) {
+  require(values.size() % 3 == 0,
+          field + ": expected 3 values (x, y, z) per point, got " + std::to_string(values.size()) + " values");
+  const auto n = static_cast<std::size_t>(values.size() / 3);
+  require(n <= max_points, field + ": " + std::to_string(n) + " points, more than " + std::to_string(max_points));
+  std::vector<Eigen::Vector3d> points(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    points[i] = Eigen::Vector3d(values[static_cast<int>(3 * i)], values[static_cast<int>(3 * i + 1)],
+                                values[static_cast<int>(3 * i + 2)]);
+  }
+  return points;
+}
+
+PointCloudObjectSource to_point_cloud_source(const v1::PointCloudSource& source) {
+  PointCloudObjectSource out;
+  out.options = to_reconstruction_options(source.options(), "point_cloud.options");
+  out.cloud.points = to_points(source.points(), "point_cloud.points", out.options.max_points);
+  out.cloud.normals = to_points(source.normals(), "point_cloud.normals", out.options.max_points);
+  require(source.viewpoints_size() <= static_cast<int>(out.options.max_viewpoints),
+          "point_cloud.viewpoints: at most " + std::to_string(out.options.max_viewpoints) + ", got " +
+              std::to_string(source.viewpoints_size()));
+  for (int i = 0; i < source.viewpoints_size(); ++i) {
+    out.cloud.viewpoints.push_back(to_position(source.viewpoints(i), "point_cloud.viewpoints[" + std::to_string(i) + "]"));
+  }
+  require(static_cast<std::size_t>(source.view_of_point_size()) <= out.options.max_points,
+          "point_cloud.view_of_point: more than " + std::to_string(out.options.max_points) + " entries");
+  for (int i = 0; i < source.view_of_point_size(); ++i) {
+    const std::uint32_t v = source.view_of_point(i);
+    require(v < static_cast<std::uint32_t>(source.viewpoints_size()),
+            "point_cloud.view_of_point[" + std::to_string(i) + "] = " + std::to_string(v) + " names no viewpoint (" +
+                std::to_string(source.viewpoints_size()) + " given)");
+    out.cloud.view_of_point.push_back(static_cast<std::int32_t>(v));
+  }
+  return out;
+}
+
+DepthObjectSource to_depth_source(const v1::DepthSource& source) {
+  DepthObjectSource out;
+  out.options = to_reconstruction_options(source.options(), "depth.options");
+  require(source.views_size() >= 1 && source.views_size() <= 16,
+          "depth.views: expected 1 to 16 views, got " + std::to_string(source.views_size()));
+  for (int i = 0; i < source.views_size(); ++i) {
+    const v1::DepthView& view = source.views(i);
+    const std::string field = "depth.views[" + std::to_string(i) + "]";
+    require(view.width() >= 1 && view.width() <= 8192 && view.height() >= 1 && view.height() <= 8192,
+            field + ": width and height must be in [1, 8192], got " + std::to_string(view.width()) + " x " +
+                std::to_string(view.height()));
+    DepthView& out_view = out.views.emplace_back();
+    out_view.width = static_cast<int>(view.width());
+    out_view.height = static_cast<int>(view.height());
+    out_view.depth.assign(view.depth().begin(), view.depth().end());
+    out_view.intrinsics = {view.fx(), view.fy(), view.cx(), view.cy()};
+    require(view.has_camera_pose(), field + ".camera_pose: required (X_WC, the camera in the world frame)");
+    out_view.X_WC = to_isometry(view.camera_pose(), field + ".camera_pose");
+    out_view.mask.assign(view.mask().begin(), view.mask().end());
+  }
+  require(source.has_crop_min() == source.has_crop_max(), "depth.crop_min, crop_max: set both or neither");
+  if (source.has_crop_min()) {
+    out.crop = AxisAlignedBox{to_position(source.crop_min(), "depth.crop_min"),
+                              to_position(source.crop_max(), "depth.crop_max")};
+    require((out.crop->lower.array() < out.crop->upper.array()).all(),
+            "depth.crop_min: must be below crop_max on every axis");
+  }
+  return out;
+}
+
+}  // namespace
+
 ObjectSource to_object_source(const v1::RegisterObjectRequest& request) {
   switch (request.source_case()) {
+    case v1::RegisterObjectRequest::kPointCloud:
+      require(request.convex_pieces_size() == 0, "convex_pieces: only for mesh objects");
+      return to_point_cloud_source(request.point_cloud());
+    case v1::RegisterObjectRequest::kDepth:
+      require(request.convex_pieces_size() == 0, "convex_pieces: only for mesh objects");
+      return to_depth_source(request.depth());
     case v1::RegisterObjectRequest::kMesh: {
       const v1::MeshSource& mesh = request.mesh();
       require(!mesh.data().empty(), "mesh.data: must not be empty");
@@ -346,7 +443,7 @@ ObjectSource to_object_source(const v1::RegisterObjectRequest& request) {
     }
     case v1::RegisterObjectRequest::SOURCE_NOT_SET: break;
   }
-  throw InputError("source: set either mesh or primitive");
+  throw InputError("source: set one of mesh, primitive, point_cloud, depth");
 }
 
 void fill_robot_info(const CachedRobot& robot, v1::RobotInfo* info) {
@@ -394,6 +491,20 @@ void fill_object_info(const CachedObject& object, v1::ObjectInfo* info) {
   report->set_num_vertices(is_mesh ? model.report().vertex_count : 0);
   report->set_num_triangles(is_mesh ? model.report().triangle_count : 0);
   for (const std::string& warning : model.report().warnings) report->add_warnings(warning);
+  if (const PointCloudReport* cloud = model.point_cloud_report()) {
+    v1::PointCloudReport* out = report->mutable_point_cloud();
+    out->set_input_points(cloud->input_points);
+    out->set_outliers_removed(cloud->outliers_removed);
+    out->set_points_used(cloud->points_used);
+    out->set_samples(cloud->samples);
+    out->set_viewpoints(static_cast<std::uint32_t>(cloud->viewpoints));
+    out->set_normals_estimated(cloud->normals_estimated);
+    out->set_point_spacing(cloud->point_spacing);
+    out->set_grid_cell(cloud->grid_cell);
+    out->set_distance_median(cloud->distance_median);
+    out->set_distance_p95(cloud->distance_p95);
+    out->set_reconstruction_seconds(cloud->reconstruction_seconds);
+  }
 }
 
 }  // namespace frogger::server

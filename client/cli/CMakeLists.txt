@@ -12,7 +12,7 @@ add_library(frogger_cli_support STATIC
 target_include_directories(frogger_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(frogger_cli_support
   PUBLIC frogger_refine nlohmann_json::nlohmann_json
-  PRIVATE frogger_warnings)
+  PRIVATE frogger_point_cloud_file frogger_warnings)
 
 add_executable(frogger
   main.cpp

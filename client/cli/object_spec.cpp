@@ -1,5 +1,9 @@
 #include "object_spec.hpp"
 
+#include <sstream>
+
+#include "frogger/client/point_cloud_file.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -146,6 +150,56 @@ std::shared_ptr<const ObjectModel> load_object_spec(const std::string& spec, dou
     if (message.rfind(option, 0) == 0) throw;
     throw InputError(option + " '" + spec + "': " + message);
   }
+}
+
+std::vector<Eigen::Vector3d> parse_viewpoints(const CloudSpec& spec) {
+  std::vector<Eigen::Vector3d> out;
+  for (const std::string& text : spec.viewpoints) {
+    Eigen::Vector3d v;
+    std::istringstream in(text);
+    char comma1 = 0, comma2 = 0;
+    in >> v.x() >> comma1 >> v.y() >> comma2 >> v.z();
+    require(in && comma1 == ',' && comma2 == ',' && (in >> std::ws).eof() && v.allFinite(),
+            "--viewpoint: '" + text + "' is not X,Y,Z (three numbers, metres)");
+    out.push_back(v);
+  }
+  return out;
+}
+
+std::shared_ptr<const ObjectModel> load_cloud_spec(const CloudSpec& spec, double scale, double density) {
+  PointCloudData data;
+  try {
+    data = read_point_cloud_file(spec.path, scale);
+  } catch (const PointCloudFileError& error) {
+    throw InputError(std::string("--cloud: ") + error.what());
+  }
+  PointCloud cloud;
+  cloud.points.resize(data.points.size() / 3);
+  for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+    cloud.points[i] = Eigen::Vector3d(data.points[3 * i], data.points[3 * i + 1], data.points[3 * i + 2]);
+  }
+  cloud.normals.resize(data.normals.size() / 3);
+  for (std::size_t i = 0; i < cloud.normals.size(); ++i) {
+    cloud.normals[i] = Eigen::Vector3d(data.normals[3 * i], data.normals[3 * i + 1], data.normals[3 * i + 2]);
+  }
+  cloud.viewpoints = parse_viewpoints(spec);
+  PointCloudOptions options;
+  if (spec.grid_resolution > 0) options.grid_resolution = spec.grid_resolution;
+  return ObjectModel::from_point_cloud(cloud, options, density, "--cloud " + spec.path);
+}
+
+std::string describe_reconstruction(const ObjectModel& model) {
+  const PointCloudReport* report = model.point_cloud_report();
+  if (report == nullptr) return "";
+  std::ostringstream out;
+  out.precision(3);
+  out << "reconstruction: " << report->points_used << " of " << report->input_points << " points used ("
+      << report->outliers_removed << " outliers), " << report->samples << " samples, grid cell "
+      << report->grid_cell * 1e3 << " mm, " << (model.report().watertight ? "watertight" : "NOT watertight")
+      << ", distance to the points median " << report->distance_median * 1e3 << " mm, p95 "
+      << report->distance_p95 * 1e3 << " mm, " << report->reconstruction_seconds << " s\n";
+  for (const std::string& warning : model.report().warnings) out << "warning: " << warning << "\n";
+  return out.str();
 }
 
 }  // namespace frogger::cli

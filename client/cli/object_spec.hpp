@@ -4,9 +4,13 @@
 //   primitive spec       "sphere:R", "box:X,Y,Z", "cylinder:R,L", "capsule:R,L",
 //                        "ellipsoid:A,B,C" (metres; see Primitive for the meaning)
 //   mesh file            any path assimp reads, e.g. "/data/ycb/011_banana_clean.obj"
+// and, as --cloud, a point-cloud file (.ply or .xyz) reconstructed into a closed surface.
 
 #include <memory>
 #include <string>
+#include <vector>
+
+#include <Eigen/Core>
 
 #include "object/object_model.hpp"
 #include "object/primitive.hpp"
@@ -27,5 +31,22 @@ bool looks_like_primitive_spec(const std::string& spec);
 std::shared_ptr<const ObjectModel> load_object_spec(const std::string& spec, double scale,
                                                     const std::string& option,
                                                     double density = 150.0);
+
+/// An observed object: the options of `--cloud` (see Client::register_point_cloud_file).
+struct CloudSpec {
+  std::string path;                          ///< .ply or .xyz; empty: no cloud
+  std::vector<std::string> viewpoints;       ///< "x,y,z" camera positions (m), may be empty
+  int grid_resolution = 0;                   ///< 0: the default (PointCloudOptions)
+};
+
+/// The camera positions of `spec` (InputError naming --viewpoint for anything but three numbers).
+std::vector<Eigen::Vector3d> parse_viewpoints(const CloudSpec& spec);
+
+/// Reads the file (coordinates times `scale`) and reconstructs the object in-process, printing
+/// nothing. InputError names --cloud (unreadable file) or the cloud's field.
+std::shared_ptr<const ObjectModel> load_cloud_spec(const CloudSpec& spec, double scale, double density = 150.0);
+
+/// One paragraph on what the reconstruction did (points used, watertight, distances, warnings).
+std::string describe_reconstruction(const ObjectModel& model);
 
 }  // namespace frogger::cli

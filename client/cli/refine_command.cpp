@@ -33,6 +33,7 @@ struct RefineCommandOptions {
   std::string urdf;
   std::string hand;
   std::string object;
+  CloudSpec cloud;
   int num_trials = 10;
   std::uint64_t seed = 0;
   std::string json_path;
@@ -155,6 +156,7 @@ int run_remote(const RefineCommandOptions& o) {
   remote.urdf = o.urdf;
   remote.hand = o.hand;
   remote.object = o.object;
+  remote.cloud = o.cloud;
   remote.scale = o.scale;
   remote.num_candidates = o.num_trials;
   remote.seed = o.seed;
@@ -182,7 +184,10 @@ int run_refine(const RefineCommandOptions& o) {
 #endif
     require(!o.robot.empty() || !o.urdf.empty(), "--robot: give a builtin robot name, a hand spec path, or --urdf with --hand");
     const RobotModelPtr robot = o.urdf.empty() ? load_robot_spec(o.robot, "--robot") : load_robot_files(o.urdf, o.hand);
-    const auto object = load_object_spec(o.object, o.scale, "--object");
+    require(o.object.empty() != o.cloud.path.empty(), "--object, --cloud: give exactly one");
+    const auto object =
+        o.cloud.path.empty() ? load_object_spec(o.object, o.scale, "--object") : load_cloud_spec(o.cloud, o.scale);
+    std::cout << describe_reconstruction(*object);
 
     RefineOptions options;
     options.method = parse_method(o.method);
@@ -278,11 +283,26 @@ void add_trial_command(CLI::App& app, int& exit_status, bool generate) {
   urdf->needs(hand);
   hand->needs(urdf);
   urdf->excludes(robot);
+  CLI::Option* object = command->add_option(
+      "--object", options->object,
+      "Mesh file, builtin object name, or primitive spec: sphere:R, box:X,Y,Z, cylinder:R,L, "
+      "capsule:R,L, ellipsoid:A,B,C (m)");
+  CLI::Option* cloud =
+      command
+          ->add_option("--cloud", options->cloud.path,
+                       "A point cloud (.ply or .xyz, metres times --scale) reconstructed into the object; "
+                       "the unseen side is closed by the reconstruction")
+          ->check(CLI::ExistingFile);
+  object->excludes(cloud);
+  cloud->excludes(object);
   command
-      ->add_option("--object", options->object,
-                   "Mesh file, builtin object name, or primitive spec: sphere:R, box:X,Y,Z, cylinder:R,L, "
-                   "capsule:R,L, ellipsoid:A,B,C (m)")
-      ->required();
+      ->add_option("--viewpoint", options->cloud.viewpoints,
+                   "Camera position X,Y,Z (m) that saw the cloud; repeat for several (normals face it)")
+      ->needs(cloud);
+  command->add_option("--grid-resolution", options->cloud.grid_resolution,
+                      "Reconstruction grid cells along the cloud's longest side (16 to 256; default 96)")
+      ->check(CLI::Range(16, 256))
+      ->needs(cloud);
   command->add_option("--n", options->num_trials, "Number of trials")->check(CLI::Range(1, 1000000))->capture_default_str();
   command->add_option("--seed", options->seed, "Seed of the request (trial i uses candidate_seed(seed, i))")
       ->capture_default_str();

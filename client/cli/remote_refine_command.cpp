@@ -89,7 +89,11 @@ int run_remote_refine(const RemoteRefineOptions& o) {
     require(o.method == "frogger" || o.method == "wu", "--method: '" + o.method + "' is not a method (frogger, wu)");
     require(o.time_limit_s >= 0.0, "--time-limit: must be > 0");
     const RobotModelPtr robot = o.urdf.empty() ? load_robot_spec(o.robot, "--robot") : load_robot_files(o.urdf, o.hand);
-    const auto object_model = load_object_spec(o.object, o.scale, "--object");
+    const bool from_cloud = !o.cloud.path.empty();
+    // A cloud is reconstructed here too (the same code as the server's, so the same surface):
+    // the candidates are sampled on it.
+    const auto object_model = from_cloud ? load_cloud_spec(o.cloud, o.scale) : load_object_spec(o.object, o.scale, "--object");
+    std::cout << describe_reconstruction(*object_model);
     RefineOptions options;
     options.method = o.method == "wu" ? RefineMethod::kWu : RefineMethod::kFrogger;
     const GraspSetting setting = make_grasp_setting(robot, object_model, options);
@@ -97,7 +101,16 @@ int run_remote_refine(const RemoteRefineOptions& o) {
     Client client(client_options(o.connection));
     const std::string robot_id =
         o.urdf.empty() ? remote_robot_id(client, o.robot) : client.register_robot_files(o.urdf, o.hand);
-    const std::string object = remote_object_id(client, o.object, o.scale);
+    std::string object;
+    if (from_cloud) {
+      std::vector<std::array<double, 3>> viewpoints;
+      for (const Eigen::Vector3d& v : parse_viewpoints(o.cloud)) viewpoints.push_back({v.x(), v.y(), v.z()});
+      v1::ReconstructionOptions reconstruction;
+      if (o.cloud.grid_resolution > 0) reconstruction.set_grid_resolution(static_cast<std::uint32_t>(o.cloud.grid_resolution));
+      object = client.register_point_cloud_file(o.cloud.path, o.scale, viewpoints, reconstruction);
+    } else {
+      object = remote_object_id(client, o.object, o.scale);
+    }
 
     std::cout << "frogger " << name << " (remote): " << o.connection.server << ", robot " << robot_id
               << ", object " << object << (setting.on_table ? " on the table" : " at the origin") << ", "

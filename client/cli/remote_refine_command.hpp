@@ -22,6 +22,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "object_spec.hpp"
 #include "remote_connection.hpp"
 
 namespace frogger::cli {
@@ -35,6 +36,7 @@ struct RemoteRefineOptions {
   std::string urdf;
   std::string hand;
   std::string object = "box";
+  CloudSpec cloud;  ///< path set: the object is this point cloud (registered as one)
   double scale = 1.0;
   int num_candidates = 64;  ///< refine: candidates in the batch; generate: feasible grasps wanted
   std::uint64_t seed = 0;

@@ -15,13 +15,13 @@ target_include_directories(frogger_client
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_features(frogger_client PUBLIC cxx_std_20)
-target_link_libraries(frogger_client PUBLIC frogger_proto gRPC::grpc++ Threads::Threads
+target_link_libraries(frogger_client PUBLIC frogger_proto frogger_point_cloud_file gRPC::grpc++ Threads::Threads
                                      PRIVATE $<BUILD_INTERFACE:frogger_warnings>)
 set_target_properties(frogger_client PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-install(TARGETS frogger_client frogger_proto EXPORT frogger_client_targets
+install(TARGETS frogger_client frogger_proto frogger_point_cloud_file EXPORT frogger_client_targets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT frogger_client
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT frogger_client)
 install(DIRECTORY include/frogger/client DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/frogger

@@ -83,8 +83,8 @@ std::shared_ptr<ObjectModel> ObjectModel::build_from_soup(TriangleMesh mesh,
 
 std::shared_ptr<const ObjectModel> ObjectModel::from_point_cloud(const PointCloud& cloud,
                                                                  const PointCloudOptions& options,
-                                                                 double density) {
-  const std::string name = "point cloud (" + std::to_string(cloud.points.size()) + " points)";
+                                                                 double density, std::string name) {
+  if (name.empty()) name = "point cloud (" + std::to_string(cloud.points.size()) + " points)";
   require(std::isfinite(density) && density > 0.0,
           name + ": density must be positive and finite, got " + std::to_string(density));
   PointCloudReport cloud_report;

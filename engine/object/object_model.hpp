@@ -45,10 +45,11 @@ class ObjectModel {
 
   /// A closed surface reconstructed from an observed point cloud in O (see
   /// point_cloud_reconstruction.hpp: the unseen side is closed, and the report says so), of
-  /// uniform `density` [kg/m^3]. Throws InputError naming the field and the reason.
+  /// uniform `density` [kg/m^3]. Throws InputError naming the field and the reason, prefixed
+  /// by `name` (empty: "point cloud (N points)").
   static std::shared_ptr<const ObjectModel> from_point_cloud(const PointCloud& cloud,
                                                              const PointCloudOptions& options = {},
-                                                             double density = 150.0);
+                                                             double density = 150.0, std::string name = {});
 
   /// Signed distance at p_OQ [m], negative inside.
   double signed_distance(const Eigen::Vector3d& p_OQ) const;

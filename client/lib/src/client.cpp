@@ -1,4 +1,5 @@
 #include "frogger/client/client.hpp"
+#include "frogger/client/point_cloud_file.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -172,6 +173,35 @@ std::string Client::register_object_file(const std::string& path, double scale, 
   std::string extension = std::filesystem::path(path).extension().string();
   if (!extension.empty()) extension.erase(0, 1);
   return register_object_bytes(read_file(path), extension, scale, info);
+}
+
+std::string Client::register_point_cloud(const std::vector<double>& points, const std::vector<double>& normals,
+                                         const std::vector<std::array<double, 3>>& viewpoints,
+                                         const v1::ReconstructionOptions& options, v1::ObjectInfo* info) {
+  v1::RegisterObjectRequest request;
+  v1::PointCloudSource* cloud = request.mutable_point_cloud();
+  cloud->mutable_points()->Add(points.begin(), points.end());
+  cloud->mutable_normals()->Add(normals.begin(), normals.end());
+  for (const auto& v : viewpoints) {
+    v1::Vector3* out = cloud->add_viewpoints();
+    out->set_x(v[0]);
+    out->set_y(v[1]);
+    out->set_z(v[2]);
+  }
+  *cloud->mutable_options() = options;
+  return register_object(request, info);
+}
+
+std::string Client::register_point_cloud_file(const std::string& path, double scale,
+                                              const std::vector<std::array<double, 3>>& viewpoints,
+                                              const v1::ReconstructionOptions& options, v1::ObjectInfo* info) {
+  PointCloudData data;
+  try {
+    data = read_point_cloud_file(path, scale);
+  } catch (const PointCloudFileError& error) {
+    throw ClientError("read " + path, grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, error.what()));
+  }
+  return register_point_cloud(data.points, data.normals, viewpoints, options, info);
 }
 
 bool Client::reregister(const std::string& robot_id, const std::string& object_id) {

@@ -9,3 +9,7 @@ target_compile_definitions(object_sdf_bench PRIVATE FROGGER_SHARED_DIR="${FROGGE
 # Registration time of a point-cloud object (issue 16's 100k points in <= 1 s on one core).
 add_executable(point_cloud_bench point_cloud_bench.cpp)
 target_link_libraries(point_cloud_bench PRIVATE frogger_object frogger_warnings)
+
+# Grasps refined on a reconstruction from a sampled cloud, judged on the true mesh (issue 16).
+add_executable(observation_bench observation_bench.cpp)
+target_link_libraries(observation_bench PRIVATE frogger_refine frogger_object frogger_robot frogger_warnings)

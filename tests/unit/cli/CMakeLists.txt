@@ -8,8 +8,9 @@ endif()
 set(table1_dir ${PROJECT_SOURCE_DIR}/tests/bench/table1)
 frogger_add_test(test_cli_support
   SOURCES test_percentiles.cpp test_object_spec.cpp test_worst_violation.cpp test_table1_statistics.cpp
-          test_bench_objects.cpp ${table1_dir}/bench_objects.cpp ${table1_dir}/table1_statistics.cpp
-  LIBS frogger_cli_support
+          test_bench_objects.cpp test_point_cloud_file.cpp ${table1_dir}/bench_objects.cpp
+          ${table1_dir}/table1_statistics.cpp
+  LIBS frogger_cli_support frogger_point_cloud_file
   LABELS unit)
 target_include_directories(test_cli_support PRIVATE ${table1_dir})
 

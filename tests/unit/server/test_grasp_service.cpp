@@ -105,6 +105,140 @@ TEST(GraspService, PrimitiveObjectsAreContentAddressedAndReported) {
   EXPECT_EQ(listing.objects_size(), 2);
 }
 
+// A sampled sphere (golden-spiral points, deterministic) as a point-cloud source.
+v1::RegisterObjectRequest sphere_cloud_request(double radius, int n) {
+  v1::RegisterObjectRequest request;
+  v1::PointCloudSource* cloud = request.mutable_point_cloud();
+  const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < n; ++i) {
+    const double z = 1.0 - 2.0 * (i + 0.5) / n;
+    const double r = std::sqrt(1.0 - z * z);
+    cloud->add_points(radius * r * std::cos(golden * i));
+    cloud->add_points(radius * r * std::sin(golden * i));
+    cloud->add_points(radius * z);
+  }
+  cloud->mutable_options()->set_grid_resolution(32);
+  return request;
+}
+
+TEST(GraspService, PointCloudObjectsAreContentAddressedAndReported) {
+  TestServer t(test_config());
+  const v1::RegisterObjectRequest request = sphere_cloud_request(0.04, 3000);
+  v1::RegisterObjectResponse first, second, other;
+  grpc::ClientContext c1, c2, c3;
+  const grpc::Status status = t.stub->RegisterObject(&c1, request, &first);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  ASSERT_TRUE(t.stub->RegisterObject(&c2, request, &second).ok());
+  EXPECT_EQ(first.object_id(), second.object_id());
+  EXPECT_FALSE(first.already_registered());
+  EXPECT_TRUE(second.already_registered());
+  EXPECT_EQ(first.object().name(), "point_cloud");
+  const v1::ObjectReport& report = first.object().report();
+  EXPECT_TRUE(report.watertight());
+  ASSERT_TRUE(report.has_point_cloud());
+  EXPECT_EQ(report.point_cloud().input_points(), 3000u);
+  EXPECT_EQ(report.point_cloud().points_used() + report.point_cloud().outliers_removed(), 3000u);
+  EXPECT_TRUE(report.point_cloud().normals_estimated());
+  EXPECT_NEAR(report.point_cloud().grid_cell(), 0.08 / 32, 2e-4);
+  EXPECT_LT(report.point_cloud().distance_p95(), 0.5 * report.point_cloud().grid_cell());
+  const double volume = 4.0 / 3.0 * std::numbers::pi * 0.04 * 0.04 * 0.04;
+  EXPECT_NEAR(report.volume(), volume, 0.05 * volume);
+  EXPECT_NEAR(report.aabb_max().z(), 0.04, 1.5e-3);
+  // Another resolution is another object.
+  v1::RegisterObjectRequest finer = request;
+  finer.mutable_point_cloud()->mutable_options()->set_grid_resolution(40);
+  ASSERT_TRUE(t.stub->RegisterObject(&c3, finer, &other).ok());
+  EXPECT_NE(other.object_id(), first.object_id());
+}
+
+TEST(GraspService, DepthObjectsAreRegisteredFromTheirViews) {
+  TestServer t(test_config());
+  // A fronto-parallel camera 0.3 m above a sphere of 4 cm centred at the origin, looking down.
+  v1::RegisterObjectRequest request;
+  v1::DepthView* view = request.mutable_depth()->add_views();
+  const int side = 96;
+  view->set_width(side);
+  view->set_height(side);
+  view->set_fx(300.0);
+  view->set_fy(300.0);
+  view->set_cx(47.5);
+  view->set_cy(47.5);
+  // X_WC: camera at z = 0.3 with its z axis along -z_W (a rotation of pi about x).
+  view->mutable_camera_pose()->mutable_position()->set_z(0.3);
+  view->mutable_camera_pose()->mutable_orientation()->set_x(1.0);
+  view->mutable_camera_pose()->mutable_orientation()->set_w(0.0);
+  for (int v = 0; v < side; ++v) {
+    for (int u = 0; u < side; ++u) {
+      // Ray in C: ((u - cx) / fx, (v - cy) / fy, 1); camera at distance 0.3 from the centre.
+      const double a = (u - 47.5) / 300.0, b = (v - 47.5) / 300.0;
+      const double norm2 = a * a + b * b + 1.0;
+      // |t d - c_C|^2 = r^2 with c_C = (0, 0, 0.3) and d = (a, b, 1): solve for z = t.
+      const double disc = 0.09 - norm2 * (0.09 - 0.0016);
+      view->add_depth(disc < 0.0 ? 0.0f : static_cast<float>((0.3 - std::sqrt(disc)) / norm2));
+    }
+  }
+  request.mutable_depth()->mutable_options()->set_grid_resolution(32);
+  v1::RegisterObjectResponse first, second;
+  grpc::ClientContext c1, c2;
+  const grpc::Status status = t.stub->RegisterObject(&c1, request, &first);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  ASSERT_TRUE(t.stub->RegisterObject(&c2, request, &second).ok());
+  EXPECT_EQ(first.object_id(), second.object_id());
+  EXPECT_TRUE(second.already_registered());
+  EXPECT_EQ(first.object().name(), "depth");
+  const v1::ObjectReport& report = first.object().report();
+  EXPECT_TRUE(report.watertight());
+  EXPECT_EQ(report.point_cloud().viewpoints(), 1u);
+  EXPECT_NEAR(report.aabb_max().z(), 0.04, 1.5e-3);  // the seen top of the sphere
+  bool single_view = false;
+  for (const std::string& w : report.warnings()) single_view |= w.find("single view") != std::string::npos;
+  EXPECT_TRUE(single_view);
+}
+
+TEST(GraspService, BadPointCloudsAndDepthImagesAreInvalidArgumentNamingTheField) {
+  TestServer t(test_config());
+  auto expect_invalid = [&](const v1::RegisterObjectRequest& request, const std::string& needle) {
+    v1::RegisterObjectResponse response;
+    grpc::ClientContext context;
+    const grpc::Status status = t.stub->RegisterObject(&context, request, &response);
+    EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << needle;
+    EXPECT_NE(status.error_message().find(needle), std::string::npos) << status.error_message();
+  };
+  v1::RegisterObjectRequest ragged = sphere_cloud_request(0.04, 200);
+  ragged.mutable_point_cloud()->add_points(0.1);
+  expect_invalid(ragged, "point_cloud.points: expected 3 values");
+  v1::RegisterObjectRequest nan = sphere_cloud_request(0.04, 200);
+  nan.mutable_point_cloud()->set_points(31, std::nan(""));
+  expect_invalid(nan, "points[10] is not finite");
+  expect_invalid(sphere_cloud_request(0.04, 20), "fewer than the 100");
+  v1::RegisterObjectRequest empty;
+  empty.mutable_point_cloud();
+  expect_invalid(empty, "points is empty");
+  v1::RegisterObjectRequest resolution = sphere_cloud_request(0.04, 200);
+  resolution.mutable_point_cloud()->mutable_options()->set_grid_resolution(100000);
+  expect_invalid(resolution, "point_cloud.options.grid_resolution");
+  v1::RegisterObjectRequest index = sphere_cloud_request(0.04, 200);
+  index.mutable_point_cloud()->add_view_of_point(3);
+  expect_invalid(index, "point_cloud.view_of_point[0] = 3 names no viewpoint");
+  v1::RegisterObjectRequest no_views;
+  no_views.mutable_depth();
+  expect_invalid(no_views, "depth.views");
+  v1::RegisterObjectRequest no_pose;
+  v1::DepthView* view = no_pose.mutable_depth()->add_views();
+  view->set_width(2);
+  view->set_height(2);
+  view->set_fx(100);
+  view->set_fy(100);
+  for (int i = 0; i < 4; ++i) view->add_depth(0.5f);
+  expect_invalid(no_pose, "depth.views[0].camera_pose");
+  v1::RegisterObjectRequest negative = no_pose;
+  negative.mutable_depth()->mutable_views(0)->mutable_camera_pose();
+  negative.mutable_depth()->mutable_views(0)->set_depth(2, -1.0f);
+  expect_invalid(negative, "views[0].depth[2]");
+  // Still serving.
+  EXPECT_FALSE(t.register_sphere(0.03).empty());
+}
+
 TEST(GraspService, GarbageMeshIsInvalidArgumentAndTheServerKeepsAnswering) {
   TestServer t(test_config());
   const std::string sphere_before = t.register_sphere(0.03);

@@ -14,6 +14,7 @@
 //
 // Thread-safe: one Client may be used by many threads at once (calls share one channel).
 
+#include <array>
 #include <chrono>
 #include <cstddef>
 #include <functional>
@@ -90,6 +91,17 @@ class Client {
   /// A mesh file; the format is its extension.
   std::string register_object_file(const std::string& path, double scale = 1.0,
                                    v1::ObjectInfo* info = nullptr);
+
+  /// A point cloud in the object frame: `points` x, y, z per point (m), `normals` empty or
+  /// nx, ny, nz per point, `viewpoints` the camera positions (m; may be empty). The server
+  /// reconstructs a closed surface (ObjectReport.point_cloud says how well it fits).
+  std::string register_point_cloud(const std::vector<double>& points, const std::vector<double>& normals = {},
+                                   const std::vector<std::array<double, 3>>& viewpoints = {},
+                                   const v1::ReconstructionOptions& options = {}, v1::ObjectInfo* info = nullptr);
+  /// A .ply or .xyz file (see point_cloud_file.hpp), coordinates times `scale` to metres.
+  std::string register_point_cloud_file(const std::string& path, double scale = 1.0,
+                                        const std::vector<std::array<double, 3>>& viewpoints = {},
+                                        const v1::ReconstructionOptions& options = {}, v1::ObjectInfo* info = nullptr);
 
   v1::RobotInfo get_robot(const std::string& robot_id);
   v1::ObjectInfo get_object(const std::string& object_id);
