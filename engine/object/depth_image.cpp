@@ -58,9 +58,11 @@ PointCloud back_project_depth(const std::vector<DepthView>& views, const std::op
                               static_cast<std::size_t>(column);
         const double z = view.depth[i];
         if (z == 0.0 || std::isnan(z) || z == std::numeric_limits<double>::infinity()) continue;
-        require(z > 0.0 && z <= kMaxDepth, field + ".depth[" + std::to_string(i) + "] (row " + std::to_string(row) +
-                                               ", column " + std::to_string(column) + ") = " + std::to_string(z) +
-                                               " m: negative or beyond 100 m (depth is in metres)");
+        if (!(z > 0.0 && z <= kMaxDepth)) {  // the message only on failure: millions of pixels
+          throw InputError(field + ".depth[" + std::to_string(i) + "] (row " + std::to_string(row) + ", column " +
+                           std::to_string(column) + ") = " + std::to_string(z) +
+                           " m: negative or beyond 100 m (depth is in metres)");
+        }
         if (!view.mask.empty() && view.mask[i] == 0) continue;
         const Vector3d p_CP((column - K.cx) * z / K.fx, (row - K.cy) * z / K.fy, z);
         const Vector3d p_WP = view.X_WC * p_CP;

@@ -27,7 +27,7 @@ namespace {
 constexpr double kMaxCoordinate = 1.0e4;  // m, as for meshes
 constexpr double kMinExtent = 1.0e-3;     // m
 constexpr double kMaxExtent = 10.0;       // m
-constexpr int kCoarse = 4;                // fine cells per coarse cell of the evaluation grid
+constexpr int kCoarse = 8;  // fine cells per coarse cell of the evaluation grid (a power of 2)
 
 std::string millimetres(double metres) {
   std::ostringstream out;
@@ -53,92 +53,94 @@ std::vector<T> select(const std::vector<T>& values, const std::vector<char>& kee
   return out;
 }
 
-// The winding number minus 1/2 on a grid: exactly on a coarse grid and, where a coarse cell
-// holds points (or touches one that does) or its corners disagree in sign, on the fine grid;
-// elsewhere the fine values are interpolated from the coarse corners, which all share a sign.
+// The winding number minus 1/2 on a grid, evaluated coarse to fine: exactly at every
+// kCoarse-th vertex, then level by level (cells of kCoarse, then kCoarse / 2, ... fine cells),
+// exactly at the midpoints of a cell that holds points (or lies within one fine cell of one) or
+// whose corners disagree in sign, and by trilinear interpolation of its corners elsewhere (all
+// of one sign there, so the surface cannot cross such a cell unless a finer neighbour says so).
 ScalarGrid evaluate_field(const PointWindingNumber& winding, const std::vector<Vector3d>& points,
                           const Vector3d& lower, double cell, const Eigen::Vector3i& coarse_cells) {
-  const Eigen::Vector3i coarse_counts = coarse_cells.array() + 1;
   ScalarGrid grid;
   grid.origin = lower;
   grid.spacing = cell;
   grid.counts = coarse_cells * kCoarse + Eigen::Vector3i::Ones();
-  const std::size_t fine_total = grid.index(0, 0, grid.counts.z());
-  grid.values.assign(fine_total, std::numeric_limits<double>::quiet_NaN());
-  std::vector<char> exact(fine_total, 0);
-  auto coarse_index = [&](int i, int j, int k) {
-    return static_cast<std::size_t>(i) +
-           static_cast<std::size_t>(coarse_counts.x()) *
-               (static_cast<std::size_t>(j) + static_cast<std::size_t>(coarse_counts.y()) * static_cast<std::size_t>(k));
+  const std::size_t total = grid.index(0, 0, grid.counts.z());
+  grid.values.assign(total, 0.0);
+  enum : char { kUnknown = 0, kInterpolated = 1, kExact = 2 };
+  std::vector<char> state(total, kUnknown);
+  auto exact = [&](int i, int j, int k) {
+    const std::size_t index = grid.index(i, j, k);
+    if (state[index] != kExact) {
+      grid.values[index] = winding.evaluate(lower + cell * Vector3d(i, j, k)) - 0.5;
+      state[index] = kExact;
+    }
   };
-  std::vector<double> coarse(coarse_index(0, 0, coarse_counts.z()));
-  for (int k = 0; k < coarse_counts.z(); ++k) {
-    for (int j = 0; j < coarse_counts.y(); ++j) {
-      for (int i = 0; i < coarse_counts.x(); ++i) {
-        coarse[coarse_index(i, j, k)] =
-            winding.evaluate(lower + cell * kCoarse * Vector3d(i, j, k)) - 0.5;
-      }
+  for (int k = 0; k < grid.counts.z(); k += kCoarse) {
+    for (int j = 0; j < grid.counts.y(); j += kCoarse) {
+      for (int i = 0; i < grid.counts.x(); i += kCoarse) exact(i, j, k);
     }
   }
-  auto coarse_cell_index = [&](int i, int j, int k) {
-    return static_cast<std::size_t>(i) +
-           static_cast<std::size_t>(coarse_cells.x()) *
-               (static_cast<std::size_t>(j) + static_cast<std::size_t>(coarse_cells.y()) * static_cast<std::size_t>(k));
-  };
-  std::vector<char> occupied(coarse_cell_index(0, 0, coarse_cells.z()), 0);
-  // A coarse cell holding points is refined, and so is its neighbour across a face a point
-  // lies within one fine cell of (the surface may cross into it without a coarse sign change).
-  for (const Vector3d& p : points) {
-    const Vector3d u = (p - lower) / (cell * kCoarse);
-    const Eigen::Vector3i c = u.array().floor().cast<int>();
-    Eigen::Vector3i from = c;
-    Eigen::Vector3i to = c;
-    for (int axis = 0; axis < 3; ++axis) {
-      const double fraction = u[axis] - c[axis];
-      if (fraction < 1.0 / kCoarse) from[axis] = c[axis] - 1;
-      if (fraction > 1.0 - 1.0 / kCoarse) to[axis] = c[axis] + 1;
-    }
-    for (int dk = from.z(); dk <= to.z(); ++dk) {
-      for (int dj = from.y(); dj <= to.y(); ++dj) {
-        for (int di = from.x(); di <= to.x(); ++di) {
-          const Eigen::Vector3i d(di, dj, dk);
-          if ((d.array() >= 0).all() && (d.array() < coarse_cells.array()).all()) {
-            occupied[coarse_cell_index(d.x(), d.y(), d.z())] = 1;
+  for (int size = kCoarse; size >= 2; size /= 2) {
+    const Eigen::Vector3i cells = coarse_cells * (kCoarse / size);
+    auto cell_index = [&](int i, int j, int k) {
+      return static_cast<std::size_t>(i) +
+             static_cast<std::size_t>(cells.x()) *
+                 (static_cast<std::size_t>(j) + static_cast<std::size_t>(cells.y()) * static_cast<std::size_t>(k));
+    };
+    // Cells holding a point, and their neighbours across a face the point lies within one fine
+    // cell of (the surface may cross into them without a sign change at this level).
+    std::vector<char> occupied(cell_index(0, 0, cells.z()), 0);
+    for (const Vector3d& p : points) {
+      const Vector3d u = (p - lower) / (cell * size);
+      const Eigen::Vector3i c = u.array().floor().cast<int>();
+      Eigen::Vector3i from = c;
+      Eigen::Vector3i to = c;
+      for (int axis = 0; axis < 3; ++axis) {
+        const double fraction = u[axis] - c[axis];
+        if (fraction < 1.0 / size) from[axis] = c[axis] - 1;
+        if (fraction > 1.0 - 1.0 / size) to[axis] = c[axis] + 1;
+      }
+      for (int dk = std::max(from.z(), 0); dk <= std::min(to.z(), cells.z() - 1); ++dk) {
+        for (int dj = std::max(from.y(), 0); dj <= std::min(to.y(), cells.y() - 1); ++dj) {
+          for (int di = std::max(from.x(), 0); di <= std::min(to.x(), cells.x() - 1); ++di) {
+            occupied[cell_index(di, dj, dk)] = 1;
           }
         }
       }
     }
-  }
-  for (int k = 0; k < coarse_cells.z(); ++k) {
-    for (int j = 0; j < coarse_cells.y(); ++j) {
-      for (int i = 0; i < coarse_cells.x(); ++i) {
-        std::array<double, 8> corner;
-        bool positive = false;
-        bool negative = false;
-        for (int c = 0; c < 8; ++c) {
-          corner[c] = coarse[coarse_index(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1))];
-          (corner[c] > 0.0 ? positive : negative) = true;
-        }
-        const bool refine = occupied[coarse_cell_index(i, j, k)] || (positive && negative);
-        for (int fk = 0; fk <= kCoarse; ++fk) {
-          for (int fj = 0; fj <= kCoarse; ++fj) {
-            for (int fi = 0; fi <= kCoarse; ++fi) {
-              const int gi = i * kCoarse + fi, gj = j * kCoarse + fj, gk = k * kCoarse + fk;
-              const std::size_t index = grid.index(gi, gj, gk);
-              double& value = grid.values[index];
-              if (refine) {
-                if (!exact[index]) value = winding.evaluate(lower + cell * Vector3d(gi, gj, gk)) - 0.5;
-                exact[index] = 1;
-              } else if (std::isnan(value)) {
-                const double x = static_cast<double>(fi) / kCoarse;
-                const double y = static_cast<double>(fj) / kCoarse;
-                const double z = static_cast<double>(fk) / kCoarse;
+    const int half = size / 2;
+    for (int ck = 0; ck < cells.z(); ++ck) {
+      for (int cj = 0; cj < cells.y(); ++cj) {
+        for (int ci = 0; ci < cells.x(); ++ci) {
+          const int i0 = ci * size, j0 = cj * size, k0 = ck * size;
+          std::array<double, 8> corner;
+          bool positive = false;
+          bool negative = false;
+          for (int c = 0; c < 8; ++c) {
+            corner[c] = grid.values[grid.index(i0 + size * (c & 1), j0 + size * ((c >> 1) & 1), k0 + size * ((c >> 2) & 1))];
+            (corner[c] > 0.0 ? positive : negative) = true;
+          }
+          const bool refine = occupied[cell_index(ci, cj, ck)] || (positive && negative);
+          for (int fk = 0; fk <= size; fk += half) {
+            for (int fj = 0; fj <= size; fj += half) {
+              for (int fi = 0; fi <= size; fi += half) {
+                const int i = i0 + fi, j = j0 + fj, k = k0 + fk;
+                if (refine) {
+                  exact(i, j, k);
+                  continue;
+                }
+                const std::size_t index = grid.index(i, j, k);
+                if (state[index] == kExact) continue;
+                const double x = static_cast<double>(fi) / size;
+                const double y = static_cast<double>(fj) / size;
+                const double z = static_cast<double>(fk) / size;
                 double interpolated = 0.0;
                 for (int c = 0; c < 8; ++c) {
                   interpolated += corner[c] * ((c & 1) ? x : 1 - x) * (((c >> 1) & 1) ? y : 1 - y) *
                                   (((c >> 2) & 1) ? z : 1 - z);
                 }
-                value = interpolated;  // provisional: a refined neighbour overwrites it
+                grid.values[index] = interpolated;  // a refined neighbour may still make it exact
+                state[index] = kInterpolated;
               }
             }
           }
@@ -180,10 +182,12 @@ void validate_point_cloud(const PointCloud& cloud, const PointCloudOptions& opti
   Vector3d upper = -lower;
   for (std::size_t i = 0; i < n; ++i) {
     const Vector3d& p = cloud.points[i];
-    require(p.allFinite(), name + ": points[" + std::to_string(i) + "] is not finite " + vector_text(p));
-    require(p.cwiseAbs().maxCoeff() <= kMaxCoordinate,
-            name + ": points[" + std::to_string(i) + "] " + vector_text(p) +
-                " lies more than 10 km from the origin (coordinates are metres)");
+    // Messages are built only on failure: this loop runs over millions of points.
+    if (!p.allFinite()) throw InputError(name + ": points[" + std::to_string(i) + "] is not finite " + vector_text(p));
+    if (!(p.cwiseAbs().maxCoeff() <= kMaxCoordinate)) {
+      throw InputError(name + ": points[" + std::to_string(i) + "] " + vector_text(p) +
+                       " lies more than 10 km from the origin (coordinates are metres)");
+    }
     lower = lower.cwiseMin(p);
     upper = upper.cwiseMax(p);
   }
@@ -196,26 +200,30 @@ void validate_point_cloud(const PointCloud& cloud, const PointCloudOptions& opti
               std::to_string(n) + ")");
   for (std::size_t i = 0; i < cloud.normals.size(); ++i) {
     const Vector3d& v = cloud.normals[i];
-    require(v.allFinite() && v.norm() > 1e-12,
-            name + ": normals[" + std::to_string(i) + "] " + vector_text(v) + " is not a finite nonzero vector");
+    if (!(v.allFinite() && v.norm() > 1e-12)) {
+      throw InputError(name + ": normals[" + std::to_string(i) + "] " + vector_text(v) +
+                       " is not a finite nonzero vector");
+    }
   }
   require(cloud.viewpoints.size() <= options.max_viewpoints,
           name + ": viewpoints has " + std::to_string(cloud.viewpoints.size()) + " entries, more than " +
               std::to_string(options.max_viewpoints));
   for (std::size_t i = 0; i < cloud.viewpoints.size(); ++i) {
     const Vector3d& v = cloud.viewpoints[i];
-    require(v.allFinite() && v.cwiseAbs().maxCoeff() <= kMaxCoordinate,
-            name + ": viewpoints[" + std::to_string(i) + "] " + vector_text(v) +
-                " is not finite or lies more than 10 km from the origin");
+    if (!(v.allFinite() && v.cwiseAbs().maxCoeff() <= kMaxCoordinate)) {
+      throw InputError(name + ": viewpoints[" + std::to_string(i) + "] " + vector_text(v) +
+                       " is not finite or lies more than 10 km from the origin");
+    }
   }
   require(cloud.view_of_point.empty() || cloud.view_of_point.size() == n,
           name + ": view_of_point has " + std::to_string(cloud.view_of_point.size()) +
               " entries, expected 0 or one per point (" + std::to_string(n) + ")");
   for (std::size_t i = 0; i < cloud.view_of_point.size(); ++i) {
     const std::int32_t v = cloud.view_of_point[i];
-    require(v >= 0 && static_cast<std::size_t>(v) < cloud.viewpoints.size(),
-            name + ": view_of_point[" + std::to_string(i) + "] = " + std::to_string(v) + " names no viewpoint (" +
-                std::to_string(cloud.viewpoints.size()) + " given)");
+    if (!(v >= 0 && static_cast<std::size_t>(v) < cloud.viewpoints.size())) {
+      throw InputError(name + ": view_of_point[" + std::to_string(i) + "] = " + std::to_string(v) +
+                       " names no viewpoint (" + std::to_string(cloud.viewpoints.size()) + " given)");
+    }
   }
 }
 
