@@ -193,6 +193,7 @@ void hash_options(ContentHasher& hasher, const PointCloudOptions& options) {
   hasher.add_uint(static_cast<std::uint64_t>(options.grid_resolution));
   hasher.add_uint(static_cast<std::uint64_t>(options.neighbours));
   hasher.add_double(options.outlier_std_ratio);
+  hasher.add_uint(options.project_to_local_planes ? 1 : 0);
 }
 
 // Peak memory of a point-cloud reconstruction and the model it builds, before the triangle

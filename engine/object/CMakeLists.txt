@@ -14,6 +14,7 @@ add_library(frogger_object STATIC
   object_model.cpp
   oriented_bounding_box.cpp
   point_cloud_reconstruction.cpp
+  point_denoise.cpp
   point_kd_tree.cpp
   point_neighbours.cpp
   point_normals.cpp

@@ -33,6 +33,9 @@ struct PointCloudOptions {
   /// Cells of the reconstruction grid along the cloud's longest side, in [16, 256]. The
   /// surface resolves features down to about two cells.
   int grid_resolution = 96;
+  /// Move each sample onto the least-squares plane of its neighbours before reconstructing
+  /// (point_denoise.hpp): 1 mm sensor noise becomes ~0.2 mm; edges round off by ~a cell.
+  bool project_to_local_planes = true;
   std::size_t min_points = 100;
   std::size_t max_points = 4'000'000;
   std::size_t max_viewpoints = 64;

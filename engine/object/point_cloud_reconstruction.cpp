@@ -11,6 +11,7 @@
 
 #include "common/error.hpp"
 #include "object/marching_tetrahedra.hpp"
+#include "object/point_denoise.hpp"
 #include "object/point_kd_tree.hpp"
 #include "object/point_normals.hpp"
 #include "object/point_neighbours.hpp"
@@ -298,7 +299,14 @@ TriangleMesh reconstruct_point_cloud(const PointCloud& cloud, const PointCloudOp
                        " points were removed as outliers");
   }
 
-  // 3. Normals and their signs.
+  // 3. Denoising: each sample onto its neighbourhood's plane (then the tree over the moved
+  // samples; the neighbour lists are kept, the moves being a fraction of a spacing).
+  if (options.project_to_local_planes) {
+    points = project_to_local_planes(points, neighbours);
+    tree.emplace(points);
+  }
+
+  // 4. Normals and their signs.
   if (normals.empty()) {
     report.normals_estimated = true;
     normals = estimate_pca_normals(points, neighbours);
@@ -323,7 +331,7 @@ TriangleMesh reconstruct_point_cloud(const PointCloud& cloud, const PointCloudOp
   std::nth_element(nearest.begin(), nearest.begin() + static_cast<std::ptrdiff_t>(nearest.size() / 2), nearest.end());
   report.point_spacing = nearest[nearest.size() / 2];
 
-  // 4. The winding number on a grid with a margin around the points, and its 1/2 level.
+  // 5. The winding number on a grid with a margin around the points, and its 1/2 level.
   Vector3d lower = Vector3d::Constant(std::numeric_limits<double>::infinity());
   Vector3d upper = -lower;
   for (const Vector3d& p : points) {

@@ -84,9 +84,15 @@ void orient_by_propagation(const std::vector<Vector3d>& points, const NeighbourL
     bool operator>(const Edge& other) const { return cost > other.cost; }
   };
   std::priority_queue<Edge, std::vector<Edge>, std::greater<Edge>> frontier;
+  std::vector<std::int32_t> part;
   for (const std::int32_t seed : by_height) {
     if (done[seed]) continue;
-    if (normals[seed].z() < 0.0) normals[seed] = -normals[seed];
+    // Grow the part from its topmost point with an arbitrary sign, then choose the part's sign
+    // by a vote of its highest 5 % of points: on a closed surface their outward normals point
+    // up. (Fixing the sign at the single topmost point fails when it sits on an edge and its
+    // normal is nearly horizontal.)
+    part.clear();
+    part.push_back(seed);
     done[seed] = 1;
     for (std::int32_t e = offsets[seed]; e < offsets[seed + 1]; ++e) {
       const std::int32_t j = adjacent[e];
@@ -98,10 +104,19 @@ void orient_by_propagation(const std::vector<Vector3d>& points, const NeighbourL
       if (done[edge.to]) continue;
       if (normals[edge.from].dot(normals[edge.to]) < 0.0) normals[edge.to] = -normals[edge.to];
       done[edge.to] = 1;
+      part.push_back(edge.to);
       for (std::int32_t e = offsets[edge.to]; e < offsets[edge.to + 1]; ++e) {
         const std::int32_t j = adjacent[e];
         if (!done[j]) frontier.push({1.0 - std::abs(normals[edge.to].dot(normals[j])), edge.to, j});
       }
+    }
+    const std::size_t voters = std::max<std::size_t>(1, part.size() / 20);
+    std::partial_sort(part.begin(), part.begin() + static_cast<std::ptrdiff_t>(voters), part.end(),
+                      [&](std::int32_t a, std::int32_t b) { return points[a].z() > points[b].z(); });
+    double vote = 0.0;
+    for (std::size_t m = 0; m < voters; ++m) vote += normals[part[m]].z();
+    if (vote < 0.0) {
+      for (const std::int32_t i : part) normals[i] = -normals[i];
     }
   }
 }

@@ -25,8 +25,9 @@ void orient_toward_viewpoints(const std::vector<Eigen::Vector3d>& points,
                               const std::vector<std::int32_t>& view_of_point,
                               std::vector<Eigen::Vector3d>& normals);
 
-/// Consistent signs without viewpoints: in each connected part of the k-neighbour graph the
-/// topmost point (largest z) faces +z and the sign spreads along the minimum spanning tree.
+/// Consistent signs without viewpoints: in each connected part of the k-neighbour graph the sign
+/// spreads along the minimum spanning tree, and the part's highest 5 % of points vote it so that
+/// their normals point up (+z), as outward normals do at the top of a closed surface.
 void orient_by_propagation(const std::vector<Eigen::Vector3d>& points, const NeighbourLists& neighbours,
                            std::vector<Eigen::Vector3d>& normals);
 

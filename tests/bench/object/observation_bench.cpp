@@ -8,6 +8,7 @@
 // Depth renderings and the pick simulation are not covered here.
 //
 // Usage: observation_bench [points=30000] [trials=8] [objects=box,cylinder,...] [threads=1]
+//                          [project_to_local_planes=1]
 // Prints a Markdown table.
 
 #include <Eigen/Geometry>
@@ -102,6 +103,8 @@ int main(int argc, char** argv) {
     for (std::string name; std::getline(list, name, ',');) objects.push_back(name);
   }
   const int threads = argc > 4 ? std::atoi(argv[4]) : 1;
+  frogger::PointCloudOptions cloud_options;
+  cloud_options.project_to_local_planes = argc > 5 ? std::atoi(argv[5]) != 0 : true;
   const frogger::RobotModelPtr robot = frogger::load_builtin_robot("allegro_rh");
   frogger::RefineOptions options;
   options.seed = 1;
@@ -118,7 +121,7 @@ int main(int argc, char** argv) {
       frogger::PointCloud cloud;
       cloud.points = sample_surface(truth->mesh(), points, noise_mm * 1e-3, rng);
       const auto start = std::chrono::steady_clock::now();
-      const auto model = frogger::ObjectModel::from_point_cloud(cloud);
+      const auto model = frogger::ObjectModel::from_point_cloud(cloud, cloud_options);
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       const auto model_scene = frogger::RefineScene::create(robot, model, Eigen::Isometry3d::Identity(), options);
       const Judged judged = judge(model_scene, truth_scene, trials, threads);
