@@ -197,15 +197,28 @@ void hash_options(ContentHasher& hasher, const PointCloudOptions& options) {
 }
 
 // Peak memory of a point-cloud reconstruction and the model it builds, before the triangle
-// count is known: ~200 bytes per input point (samples, kd-tree, neighbour lists, normals),
-// 9 per grid vertex (value and flag; the grid spans the cloud plus margins, 1.25 * resolution
-// per side at most), and the model of a closed surface of ~30 resolution^2 triangles at the
-// ~330 bytes per triangle measured for these meshes (tests/bench/object/point_cloud_bench).
-std::size_t estimate_point_cloud_build_bytes(std::size_t points, const PointCloudOptions& options) {
+// count is known. Per input point: ~100 bytes (the point, its voxel sample, kd-tree, normal,
+// area) plus 12 per neighbour for the neighbour lists, held twice while outliers are removed
+// (the new lists are built before the old ones go), and, without viewpoints, 8 + 32 per
+// neighbour for the propagation graph and its queue. Per grid vertex 9 (value and flag; the grid
+// spans the cloud plus margins, 1.25 * resolution per side at most), and the model of a closed
+// surface of ~30 resolution^2 triangles at the ~330 bytes per triangle measured for these meshes
+// (tests/bench/object/point_cloud_bench).
+std::size_t estimate_point_cloud_build_bytes(std::size_t points, bool has_viewpoints, const PointCloudOptions& options) {
+  const auto k = static_cast<std::size_t>(std::max(options.neighbours, 1));
+  const std::size_t per_point = 100 + 2 * 12 * k + (has_viewpoints ? 0 : 40 * k);
   const auto side = static_cast<std::size_t>(1.25 * options.grid_resolution + 8);
   const auto triangles = static_cast<std::size_t>(30) * static_cast<std::size_t>(options.grid_resolution) *
                          static_cast<std::size_t>(options.grid_resolution);
-  return 200 * points + 9 * side * side * side + 330 * triangles;
+  return per_point * points + 9 * side * side * side + 330 * triangles;
+}
+
+// Bytes of the cloud back-projected from `views`: a point (24) and its view index (4) per valid
+// pixel, at most `max_points` of them.
+std::size_t estimate_depth_projection_bytes(const std::vector<DepthView>& views, std::size_t max_points) {
+  std::size_t pixels = 0;
+  for (const DepthView& view : views) pixels += view.depth.size();
+  return 28 * std::min(pixels, max_points);
 }
 
 bool model_in_use(const std::variant<CachedRobot, CachedObject>& value) {
@@ -385,12 +398,21 @@ Registration<CachedObject> ModelRegistry::register_object(const ObjectSource& so
         const auto* depth = std::get_if<DepthObjectSource>(&source);
         // Depth images: back-projected first (cheap), then reconstructed like a cloud.
         std::optional<PointCloud> projected;
-        if (depth != nullptr) projected = back_project_depth(depth->views, depth->crop, "depth");
+        if (depth != nullptr) {
+          const std::size_t projection =
+              upload + estimate_depth_projection_bytes(depth->views, depth->options.max_points);
+          require_fits(projection, cache_.budget_bytes(), "depth images (their back-projected points)");
+          reservation.hold(projection, "its back-projected points");
+          projected = back_project_depth(depth->views, depth->crop, "depth", depth->options.max_points);
+        }
         const PointCloud& cloud = given != nullptr ? given->cloud : *projected;
         const PointCloudOptions& options = given != nullptr ? given->options : depth->options;
-        reservation.hold(std::min(cache_.budget_bytes(),
-                                  upload + estimate_point_cloud_build_bytes(cloud.points.size(), options)),
-                         "its reconstruction");
+        // A reconstruction estimated beyond the whole budget is refused before it runs.
+        const std::size_t reconstruction =
+            upload + estimate_point_cloud_build_bytes(cloud.points.size(), !cloud.viewpoints.empty(), options);
+        require_fits(reconstruction, cache_.budget_bytes(),
+                     "point-cloud reconstruction (" + std::to_string(cloud.points.size()) + " points)");
+        reservation.hold(reconstruction, "its reconstruction");
         check_cancelled(cancelled, "object");
         entry.name = given != nullptr ? "point_cloud" : "depth";
         entry.model = ObjectModel::from_point_cloud(cloud, options, 150.0, entry.name);

@@ -17,7 +17,7 @@ constexpr double kMaxDepth = 100.0;  // m
 }  // namespace
 
 PointCloud back_project_depth(const std::vector<DepthView>& views, const std::optional<AxisAlignedBox>& crop,
-                              const std::string& name) {
+                              const std::string& name, std::size_t max_points) {
   require(!views.empty(), name + ": views is empty");
   require(views.size() <= kMaxViews, name + ": " + std::to_string(views.size()) + " views, more than " +
                                          std::to_string(kMaxViews));
@@ -68,6 +68,10 @@ PointCloud back_project_depth(const std::vector<DepthView>& views, const std::op
         const Vector3d p_WP = view.X_WC * p_CP;
         if (crop && !((p_WP.array() >= crop->lower.array()).all() && (p_WP.array() <= crop->upper.array()).all())) {
           continue;
+        }
+        if (cloud.points.size() >= max_points) {
+          throw InputError(name + ": more than " + std::to_string(max_points) +
+                           " valid pixels in all views (the point limit); crop, mask or subsample the images");
         }
         cloud.points.push_back(p_WP);
         cloud.view_of_point.push_back(view_index);

@@ -41,8 +41,11 @@ struct DepthView {
 /// (a box in W) when given. viewpoints[v] = p_WC of view v; view_of_point says which view saw
 /// each point. Throws InputError naming the view and field (views[1].depth[i], .intrinsics.fx,
 /// .X_WC, .mask, crop) and the reason. The cloud may be empty (everything masked or cropped):
-/// building a model from it then fails with "points is empty".
+/// building a model from it then fails with "points is empty". More than `max_points` valid
+/// pixels in all is an InputError as soon as the count passes it (before the points are kept),
+/// so a large image never becomes a cloud the reconstruction would refuse anyway.
 PointCloud back_project_depth(const std::vector<DepthView>& views, const std::optional<AxisAlignedBox>& crop,
-                              const std::string& name = "depth");
+                              const std::string& name = "depth",
+                              std::size_t max_points = PointCloudOptions{}.max_points);
 
 }  // namespace frogger

@@ -92,6 +92,12 @@ std::shared_ptr<const ObjectModel> ObjectModel::from_point_cloud(const PointClou
   TriangleMesh mesh = reconstruct_point_cloud(cloud, options, name, cloud_report, warnings);
   MeshLoadOptions mesh_options;
   mesh_options.density = density;
+  // The mesh limit holds for reconstructions too: a cloud whose surface changes sign almost
+  // everywhere (noise filling a volume) would otherwise give tens of millions of triangles.
+  require(mesh.faces.size() <= mesh_options.max_triangles,
+          name + ": the reconstructed surface has " + std::to_string(mesh.faces.size()) +
+              " triangles, more than max_triangles = " + std::to_string(mesh_options.max_triangles) +
+              " (a cloud that fills a volume rather than sampling a surface, or lower grid_resolution)");
   std::shared_ptr<ObjectModel> model = build_from_soup(std::move(mesh), name, mesh_options);
   // Distance of the reconstruction to the points it was built from (an even stride of at most
   // 20,000 of the input points; outliers included, so a large p95 can mean kept outliers).

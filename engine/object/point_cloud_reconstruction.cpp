@@ -201,7 +201,8 @@ void validate_point_cloud(const PointCloud& cloud, const PointCloudOptions& opti
               std::to_string(n) + ")");
   for (std::size_t i = 0; i < cloud.normals.size(); ++i) {
     const Vector3d& v = cloud.normals[i];
-    if (!(v.allFinite() && v.norm() > 1e-12)) {
+    const double length = v.norm();  // overflows to inf for components beyond ~1e154
+    if (!(v.allFinite() && std::isfinite(length) && length > 1e-12)) {
       throw InputError(name + ": normals[" + std::to_string(i) + "] " + vector_text(v) +
                        " is not a finite nonzero vector");
     }

@@ -202,10 +202,11 @@ RefineResult refine(RefineWorkspace& workspace, const Eigen::Ref<const Eigen::Ve
   result.timings.sdf_s = parts.sdf_s;
   result.timings.metric_s = parts.metric_s;
   result.timings.collision_s = parts.collision_s;
-  // The callbacks run inside optimize(): their total cannot exceed the solve's wall time but
-  // for the clock reads' rounding; clamp so the split stays a split.
-  result.timings.callbacks_s = std::min(workspace.callback_time_s_, result.solve_time_s);
-  result.timings.nlopt_s = result.solve_time_s - result.timings.callbacks_s;
+  // The callbacks run inside optimize(): their total can exceed the solve's wall time only by
+  // the rounding of summed clock reads (the test checks this on the unclamped value); NLopt's
+  // own share is what is left, never negative.
+  result.timings.callbacks_s = workspace.callback_time_s_;
+  result.timings.nlopt_s = std::max(0.0, result.solve_time_s - result.timings.callbacks_s);
 
   const Clock::time_point validation_start = Clock::now();
   result.evaluation = workspace.validator_.evaluate(result.q, result.R_ref);

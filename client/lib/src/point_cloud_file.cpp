@@ -211,6 +211,10 @@ PointCloudData parse_ply(std::string_view bytes, const std::string& name, double
   const bool big = format == "binary_big_endian";
   for (const PlyElement& element : elements) {
     const bool is_vertex = &element == &*vertex;
+    // A binary item of no bytes would let a huge count spin without reading the file.
+    if (!ascii && element.properties.empty() && element.count > 0) {
+      fail(name, "element '" + element.name + "' has items but no properties");
+    }
     for (std::size_t item = 0; item < element.count; ++item) {
       const std::string where = "element '" + element.name + "' item " + std::to_string(item);
       if (ascii) {
@@ -231,7 +235,8 @@ PointCloudData parse_ply(std::string_view bytes, const std::string& name, double
             if (at + count_size > bytes.size()) fail(name, where + ": the file ends early");
             const double count = read_binary(bytes.data() + at, property.count_type, big);
             at += count_size;
-            if (count < 0 || count > 1e6) fail(name, where + ": bad list length");
+            // NaN, fractions and out-of-range counts are refused before the cast.
+            if (!(count >= 0 && count <= 1e6 && count == std::floor(count))) fail(name, where + ": bad list length");
             length *= static_cast<std::size_t>(count);
           }
           if (at + length > bytes.size()) fail(name, where + ": the file ends early");

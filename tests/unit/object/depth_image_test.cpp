@@ -192,6 +192,17 @@ TEST(DepthImage, BadInputNamesTheViewAndTheField) {
   const PointCloud empty = back_project_depth({good}, AxisAlignedBox{Vector3d::Constant(5), Vector3d::Constant(6)});
   EXPECT_TRUE(empty.points.empty());
   EXPECT_THROW(ObjectModel::from_point_cloud(empty), InputError);
+  // More valid pixels than the point limit: refused while projecting, naming the limit.
+  const std::size_t valid = back_project_depth({good}, std::nullopt).points.size();
+  ASSERT_GT(valid, 10u);
+  EXPECT_EQ(back_project_depth({good}, std::nullopt, "depth", valid).points.size(), valid);
+  try {
+    back_project_depth({good}, std::nullopt, "depth", valid - 1);
+    ADD_FAILURE() << "no error past the point limit";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("more than " + std::to_string(valid - 1) + " valid pixels"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

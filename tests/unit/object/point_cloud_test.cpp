@@ -318,6 +318,10 @@ TEST(PointCloudObject, BadInputNamesTheFieldAndTheReason) {
   zero_normal.normals = normals;
   zero_normal.normals[4].setZero();
   expect_error(zero_normal, options, "normals[4]");
+  PointCloud huge_normal = good;  // finite components whose norm overflows to inf
+  huge_normal.normals = normals;
+  huge_normal.normals[5] = Vector3d::Constant(1e300);
+  expect_error(huge_normal, options, "normals[5]");
   PointCloud bad_view = good;
   bad_view.viewpoints = {Vector3d::Constant(std::numeric_limits<double>::infinity())};
   expect_error(bad_view, options, "viewpoints[0]");

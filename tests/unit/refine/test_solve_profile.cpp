@@ -37,8 +37,10 @@ void expect_consistent(const RefineResult& r) {
   EXPECT_GT(t.kinematics_s, 0.0);
   EXPECT_GT(t.sdf_s, 0.0);
   EXPECT_LE(t.kinematics_s + t.sdf_s + t.metric_s + t.collision_s, t.callbacks_s);
-  EXPECT_LE(t.callbacks_s, r.solve_time_s);
-  EXPECT_NEAR(t.callbacks_s + t.nlopt_s, r.solve_time_s, 1e-12);
+  // Measured separately (the callback laps vs the solve's start and end): nested intervals of
+  // one steady clock, equal up to the rounding of the summed laps.
+  EXPECT_LE(t.callbacks_s, r.solve_time_s * (1.0 + 1e-9) + 1e-12);
+  EXPECT_NEAR(t.callbacks_s + t.nlopt_s, r.solve_time_s, 1e-9);
   EXPECT_GE(r.validation_time_s, 0.0);
 }
 
