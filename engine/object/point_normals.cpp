@@ -10,23 +10,31 @@ namespace frogger {
 
 using Eigen::Vector3d;
 
+bool fit_local_plane(const std::vector<Vector3d>& points, const NeighbourLists& neighbours, std::size_t i,
+                     int min_neighbours, Vector3d& mean, Vector3d& normal) {
+  const int found = neighbours.count(i);
+  if (found < min_neighbours) return false;
+  mean = points[i];
+  for (int m = 0; m < found; ++m) mean += points[neighbours.at(i, m)];
+  mean /= found + 1;
+  Eigen::Matrix3d covariance = (points[i] - mean) * (points[i] - mean).transpose();
+  for (int m = 0; m < found; ++m) {
+    const Vector3d d = points[neighbours.at(i, m)] - mean;
+    covariance += d * d.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
+  solver.computeDirect(covariance);
+  normal = solver.eigenvectors().col(0);  // eigenvalues ascending
+  if (!(normal.allFinite() && normal.norm() > 0.5)) return false;
+  normal.normalize();
+  return true;
+}
+
 std::vector<Vector3d> estimate_pca_normals(const std::vector<Vector3d>& points, const NeighbourLists& neighbours) {
   std::vector<Vector3d> normals(points.size(), Vector3d::UnitZ());
+  Vector3d mean, normal;
   for (std::size_t i = 0; i < points.size(); ++i) {
-    const int found = neighbours.count(i);
-    if (found < 2) continue;
-    Vector3d mean = points[i];
-    for (int m = 0; m < found; ++m) mean += points[neighbours.at(i, m)];
-    mean /= found + 1;
-    Eigen::Matrix3d covariance = (points[i] - mean) * (points[i] - mean).transpose();
-    for (int m = 0; m < found; ++m) {
-      const Vector3d d = points[neighbours.at(i, m)] - mean;
-      covariance += d * d.transpose();
-    }
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
-    solver.computeDirect(covariance);
-    const Vector3d normal = solver.eigenvectors().col(0);  // eigenvalues ascending
-    if (normal.allFinite() && normal.norm() > 0.5) normals[i] = normal.normalized();
+    if (fit_local_plane(points, neighbours, i, 2, mean, normal)) normals[i] = normal;
   }
   return normals;
 }

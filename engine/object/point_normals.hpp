@@ -13,6 +13,12 @@
 
 namespace frogger {
 
+/// The least-squares plane through points[i] and its neighbours: their mean and the unit normal
+/// (sign arbitrary: the covariance's eigenvector of the smallest eigenvalue). False, with the
+/// outputs unspecified, when i has fewer than `min_neighbours` neighbours or the fit is not finite.
+bool fit_local_plane(const std::vector<Eigen::Vector3d>& points, const NeighbourLists& neighbours, std::size_t i,
+                     int min_neighbours, Eigen::Vector3d& mean, Eigen::Vector3d& normal);
+
 /// Unit normals (sign arbitrary) from the covariance of each point and its neighbours.
 std::vector<Eigen::Vector3d> estimate_pca_normals(const std::vector<Eigen::Vector3d>& points,
                                                   const NeighbourLists& neighbours);
