@@ -21,7 +21,7 @@ from . import _health
 from ._batching import AUTO, ChunkPlan, Span, store_chunk
 from ._inputs import OptionsLike, PoseLike, SimulationLike, batch_rows, candidate_matrix
 from ._progress import OnResult, Progress
-from ._proto import pb, pb_grpc
+from ._proto import pb
 from .channel import Target, make_aio_channel
 from .client import DEFAULT_CHUNK_SIZE, ClientCore, ModelRef, renumbered
 from .errors import BatchError, FroggerError, status_code_from_number
@@ -40,12 +40,7 @@ class AsyncClient(ClientCore):
                  timeout_per_candidate: float = 5.0, max_message_mb: int = 64,
                  max_attempts: int = 8):
         super().__init__(target, token, timeout, timeout_per_candidate, max_attempts)
-        self._channel = make_aio_channel(target, root_certificates=root_certificates,
-                                         max_message_mb=max_message_mb)
-        self._stub = pb_grpc.GraspServiceStub(self._channel)
-        self._health_check = self._channel.unary_unary(
-            _health.CHECK_METHOD, request_serializer=_health.HealthCheckRequest.SerializeToString,
-            response_deserializer=_health.HealthCheckResponse.FromString)
+        self._attach(make_aio_channel(target, root_certificates=root_certificates, max_message_mb=max_message_mb))
 
     async def close(self) -> None:
         await self._channel.close()

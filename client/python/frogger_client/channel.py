@@ -78,9 +78,9 @@ def service_config(max_attempts: int = 5) -> str:
     })
 
 
-def make_channel(target: Target, *, root_certificates: Optional[bytes] = None,
-                 max_message_mb: int = 64, max_attempts: int = 5) -> grpc.Channel:
-    """A channel to ``target``: TLS when ``root_certificates`` (PEM bytes) are given."""
+def _open_channel(api, target: Target, root_certificates: Optional[bytes], max_message_mb: int,
+                  max_attempts: int):
+    """A channel from ``api`` (``grpc`` or ``grpc.aio``, which share the channel constructors)."""
     max_bytes = max_message_mb * 1024 * 1024
     options = [
         ("grpc.service_config", service_config(max_attempts)),
@@ -91,22 +91,17 @@ def make_channel(target: Target, *, root_certificates: Optional[bytes] = None,
     address = target_string(target)
     if root_certificates is not None:
         credentials = grpc.ssl_channel_credentials(root_certificates=root_certificates)
-        return grpc.secure_channel(address, credentials, options=options)
-    return grpc.insecure_channel(address, options=options)
+        return api.secure_channel(address, credentials, options=options)
+    return api.insecure_channel(address, options=options)
+
+
+def make_channel(target: Target, *, root_certificates: Optional[bytes] = None,
+                 max_message_mb: int = 64, max_attempts: int = 5) -> grpc.Channel:
+    """A channel to ``target``: TLS when ``root_certificates`` (PEM bytes) are given."""
+    return _open_channel(grpc, target, root_certificates, max_message_mb, max_attempts)
 
 
 def make_aio_channel(target: Target, *, root_certificates: Optional[bytes] = None,
                      max_message_mb: int = 64, max_attempts: int = 5) -> "grpc.aio.Channel":
     """The asyncio (grpc.aio) twin of make_channel; create it inside a running event loop."""
-    max_bytes = max_message_mb * 1024 * 1024
-    options = [
-        ("grpc.service_config", service_config(max_attempts)),
-        ("grpc.enable_retries", 1),
-        ("grpc.max_send_message_length", max_bytes),
-        ("grpc.max_receive_message_length", max_bytes),
-    ]
-    address = target_string(target)
-    if root_certificates is not None:
-        credentials = grpc.ssl_channel_credentials(root_certificates=root_certificates)
-        return grpc.aio.secure_channel(address, credentials, options=options)
-    return grpc.aio.insecure_channel(address, options=options)
+    return _open_channel(grpc.aio, target, root_certificates, max_message_mb, max_attempts)

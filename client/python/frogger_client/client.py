@@ -70,6 +70,14 @@ class ClientCore:
         self._object_requests: Dict[str, "pb.RegisterObjectRequest"] = {}
         self._robots: Dict[str, Robot] = {}
 
+    def _attach(self, channel) -> None:
+        """Uses ``channel`` (blocking or grpc.aio): the service stub and the health probe on it."""
+        self._channel = channel
+        self._stub = pb_grpc.GraspServiceStub(channel)
+        self._health_check = channel.unary_unary(
+            _health.CHECK_METHOD, request_serializer=_health.HealthCheckRequest.SerializeToString,
+            response_deserializer=_health.HealthCheckResponse.FromString)
+
     def _error(self, rpc_error: grpc.RpcError) -> FroggerError:
         return unreachable(FroggerError.from_rpc_error(rpc_error), self.target)
 
@@ -207,12 +215,7 @@ class Client(ClientCore):
                  timeout_per_candidate: float = 5.0, max_message_mb: int = 64,
                  max_attempts: int = 8):
         super().__init__(target, token, timeout, timeout_per_candidate, max_attempts)
-        self._channel = make_channel(target, root_certificates=root_certificates,
-                                     max_message_mb=max_message_mb)
-        self._stub = pb_grpc.GraspServiceStub(self._channel)
-        self._health_check = self._channel.unary_unary(
-            _health.CHECK_METHOD, request_serializer=_health.HealthCheckRequest.SerializeToString,
-            response_deserializer=_health.HealthCheckResponse.FromString)
+        self._attach(make_channel(target, root_certificates=root_certificates, max_message_mb=max_message_mb))
 
     # -- connection ------------------------------------------------------------------------
 
