@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "common/error.hpp"
+#include "object/dipole_far_field.hpp"
 
 namespace frogger {
 
@@ -84,11 +85,7 @@ double PointWindingNumber::evaluate(const Vector3d& q) const {
     const Vector3d offset = dipole.centre - q;
     const double distance = offset.norm();
     if (distance > kAccuracy * dipole.radius) {
-      // Taylor expansion of K(r) = r / |r|^3 about the centre to first order in (p - centre).
-      const double inverse_cube = 1.0 / (distance * distance * distance);
-      const double inverse_fifth = inverse_cube / (distance * distance);
-      sum += dipole.area_normal.dot(offset) * inverse_cube + dipole.moment.trace() * inverse_cube -
-             3.0 * offset.dot(dipole.moment * offset) * inverse_fifth;
+      sum += dipole_far_field(dipole.area_normal, dipole.moment, offset, distance);
       continue;
     }
     const PointKdTree::Node& node = nodes[index];

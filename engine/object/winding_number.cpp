@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "object/dipole_far_field.hpp"
+
 namespace frogger {
 
 using Eigen::Vector3d;
@@ -87,13 +89,7 @@ double WindingNumberField::evaluate(const Vector3d& q) const {
     const Vector3d offset = dipole.centre - q;
     const double distance = offset.norm();
     if (distance > kAccuracy * dipole.radius) {
-      // Far field: Taylor expansion of K(r) = r / |r|^3 about the centre, to first order in
-      // (x - centre): N . K(r) + tr(dK/dr M), with dK/dr = I / |r|^3 - 3 r r^T / |r|^5.
-      const double inverse_cube = 1.0 / (distance * distance * distance);
-      const double inverse_fifth = inverse_cube / (distance * distance);
-      solid_angle += dipole.area_normal.dot(offset) * inverse_cube +
-                     dipole.moment.trace() * inverse_cube -
-                     3.0 * offset.dot(dipole.moment * offset) * inverse_fifth;
+      solid_angle += dipole_far_field(dipole.area_normal, dipole.moment, offset, distance);
       continue;
     }
     const TriangleBvh::Node& node = nodes[index];
