@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstring>
 #include <functional>
+#include <iterator>
 #include <optional>
 #include <vector>
 
@@ -106,10 +107,29 @@ void precheck_obj(std::string_view bytes, const std::string& source, const MeshS
   require_at_most(triangles, limits.max_triangles, source, "triangles", "max_triangles");
 }
 
+bool is_ply_scalar_type(std::string_view type) {
+  static constexpr std::string_view kTypes[] = {
+      "char",  "uchar", "short", "ushort", "int",    "uint",   "float",   "double",
+      "int8",  "uint8", "int16", "uint16", "int32",  "uint32", "float32", "float64"};
+  return std::find(std::begin(kTypes), std::end(kTypes), type) != std::end(kTypes);
+}
+
+bool is_ply_integer_type(std::string_view type) {
+  return is_ply_scalar_type(type) && type != "float" && type != "double" && type != "float32" &&
+         type != "float64";
+}
+
+// The PLY header must follow the format's grammar exactly: "ply", one "format <ascii |
+// binary_little_endian | binary_big_endian> 1.0" line, then comment / obj_info / element /
+// property lines and "end_header", in printable ASCII. assimp's PLY reader accepts (and on some
+// malformed headers loops without end on) anything else, so nothing else reaches it.
 void precheck_ply(std::string_view bytes, const std::string& source, const MeshSizeLimits& limits) {
+  const std::string where = source + ": PLY header";
   std::size_t pos = 0;
-  if (tokens_of(next_line(bytes, pos)) != std::vector<std::string_view>{"ply"}) return;  // assimp says
+  require(tokens_of(next_line(bytes, pos)) == std::vector<std::string_view>{"ply"},
+          where + " must start with a line 'ply'");
   bool ascii = false;
+  bool has_format = false;
   struct Element {
     std::string name;
     std::uint64_t count = 0;
@@ -117,20 +137,53 @@ void precheck_ply(std::string_view bytes, const std::string& source, const MeshS
   };
   std::vector<Element> elements;
   bool ended = false;
+  int line_number = 1;
   while (pos < bytes.size() && !ended) {
-    const std::vector<std::string_view> t = tokens_of(next_line(bytes, pos));
-    if (t.empty()) continue;
-    if (t[0] == "format" && t.size() >= 2) ascii = t[1] == "ascii";
-    if (t[0] == "element" && t.size() >= 3) {
-      const std::optional<std::uint64_t> count = parse_count(t[2]);
-      require(count.has_value(), source + ": PLY element '" + std::string(t[1]) +
-                                     "' has no valid count ('" + std::string(t[2]) + "')");
-      elements.push_back({std::string(t[1]), *count, 0});
+    const std::string_view line = next_line(bytes, pos);
+    ++line_number;
+    const std::string at = where + " line " + std::to_string(line_number);
+    for (const char c : line) {
+      const auto u = static_cast<unsigned char>(c);
+      require(u == '\t' || (u >= 0x20 && u < 0x7f), at + " has a byte that is not printable ASCII");
     }
-    if (t[0] == "property" && !elements.empty()) ++elements.back().properties;
-    if (t[0] == "end_header") ended = true;
+    const std::vector<std::string_view> t = tokens_of(line);
+    if (t.empty()) continue;
+    const std::string keyword(t[0].substr(0, 32));
+    if (t[0] == "comment" || t[0] == "obj_info") continue;
+    if (t[0] == "format") {
+      require(!has_format, at + ": a second 'format' line");
+      require(elements.empty(), at + ": 'format' must come before the elements");
+      require(t.size() == 3 && (t[1] == "ascii" || t[1] == "binary_little_endian" ||
+                                t[1] == "binary_big_endian") && t[2] == "1.0",
+              at + ": format must be 'format <ascii|binary_little_endian|binary_big_endian> 1.0'");
+      has_format = true;
+      ascii = t[1] == "ascii";
+    } else if (t[0] == "element") {
+      require(has_format, at + ": 'element' before the 'format' line");
+      require(t.size() == 3, at + ": an element line is 'element <name> <count>'");
+      const std::optional<std::uint64_t> count = parse_count(t[2]);
+      require(count.has_value(), source + ": PLY element '" + std::string(t[1].substr(0, 32)) +
+                                     "' has no valid count ('" + std::string(t[2].substr(0, 32)) +
+                                     "')");
+      elements.push_back({std::string(t[1].substr(0, 64)), *count, 0});
+    } else if (t[0] == "property") {
+      require(!elements.empty(), at + ": 'property' before any 'element'");
+      const bool list = t.size() == 5 && t[1] == "list" && is_ply_integer_type(t[2]) &&
+                        is_ply_scalar_type(t[3]);
+      const bool scalar = t.size() == 3 && is_ply_scalar_type(t[1]);
+      require(list || scalar, at + ": a property line is 'property <type> <name>' or "
+                                   "'property list <integer type> <type> <name>'");
+      ++elements.back().properties;
+    } else if (t[0] == "end_header") {
+      require(t.size() == 1, at + ": 'end_header' takes nothing after it");
+      ended = true;
+    } else {
+      throw InputError(at + ": unknown keyword '" + keyword + "'");
+    }
   }
-  require(ended, source + ": PLY header has no end_header");
+  require(ended, where + " has no end_header");
+  require(has_format, where + " has no 'format' line");
+  require(!elements.empty(), where + " declares no elements");
   const std::uint64_t body = bytes.size() - pos;
   for (const Element& element : elements) {
     // Every element takes at least one byte per property in binary, two ("0 ") in ASCII, and

@@ -109,6 +109,39 @@ TEST(MeshLoader, ExternalReferencesAreRefusedAlikeWhetherOrNotTheFileExists) {
   std::filesystem::remove(existing);
 }
 
+TEST(MeshLoader, PlyHeaderMustFollowTheGrammar) {
+  const std::string body = "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  const std::string elements =
+      "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uchar int vertex_indices\n";
+  const std::string good = "ply\nformat ascii 1.0\ncomment made here\n" + elements + "end_header\n" + body;
+  EXPECT_EQ(read_mesh_bytes(good, "ply", {}).faces.size(), 1u);
+  // CRLF line ends are PLY too.
+  std::string crlf;
+  for (const char c : good) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  EXPECT_EQ(read_mesh_bytes(crlf, "ply", {}).faces.size(), 1u);
+  const auto refused = [&](const std::string& bytes, const std::string& reason) {
+    const std::string error = error_of([&] { read_mesh_bytes(bytes, "ply", {}); });
+    EXPECT_NE(error.find(reason), std::string::npos) << "expected '" << reason << "', got: " << error;
+  };
+  refused("plyx\nformat ascii 1.0\n" + elements + "end_header\n" + body, "must start with a line 'ply'");
+  refused("ply\nformat ascii 1.0\n" + elements, "no end_header");
+  refused("ply\nformat ascii 1.0\n" + elements + body, "unknown keyword '0'");
+  refused("ply\nformat ascii 2.0\n" + elements + "end_header\n" + body, "format must be");
+  refused("ply\nformat binary_lio le\n" + elements + "end_header\n" + body, "format must be");
+  refused("ply\n" + elements + "end_header\n" + body, "'element' before the 'format' line");
+  refused("ply\nformat ascii 1.0\nproperty float x\n" + elements + "end_header\n" + body,
+          "'property' before any 'element'");
+  refused("ply\nformat ascii 1.0\n" + elements + "property quad w\nend_header\n" + body, "a property line is");
+  refused("ply\nformat ascii 1.0\n" + elements + "vertices 3\nend_header\n" + body, "unknown keyword 'vertices'");
+  refused("ply\nformat ascii 1.0\ncomment \x84\x84\n" + elements + "end_header\n" + body, "not printable ASCII");
+  refused("ply\nformat ascii 1.0\nend_header\n" + body, "declares no elements");
+  // The header that made assimp's PLY reader loop (a libFuzzer timeout in CI).
+  refused(std::string("ply$clr.diffuse\nformat binary_lio le\xa8ply\n\x90\x9cy\nformat ascii 1\n"
+                      "element .0v\nelement vererttee"),
+          "must start with a line 'ply'");
+}
+
 TEST(MeshLoader, DeclaredSizesAreCheckedBeforeParsing) {
   MeshLoadOptions small;
   small.max_triangles = 10;
