@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include <grpc/impl/codegen/grpc_types.h>
@@ -270,7 +271,19 @@ void GraspServer::shutdown(std::chrono::milliseconds drain) {
   if (grpc_server_) {
     begin_drain();
     logger_->info("shutting down: draining in-flight calls (up to {} ms)", drain.count());
-    grpc_server_->Shutdown(std::chrono::system_clock::now() + drain);
+    // New calls are refused here and the running ones awaited by this server itself: gRPC's
+    // own Shutdown(deadline) also waits for every client connection to close, and an idle
+    // client that polls its channel only now and then (C++ clients: every 5 s) would keep an
+    // idle server up until the deadline. Once no call is left, Shutdown(now) closes them.
+    service_->refuse_new_calls();
+    const auto deadline = std::chrono::steady_clock::now() + drain;
+    while (service_->active_calls() > 0 && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    if (const std::size_t left = service_->active_calls(); left > 0) {
+      logger_->warn("{} call(s) still running at the drain deadline: cancelling them", left);
+    }
+    grpc_server_->Shutdown(std::chrono::system_clock::now());
     grpc_server_->Wait();
   }
   pool_->stop();

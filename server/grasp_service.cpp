@@ -162,6 +162,11 @@ GraspService::GraspService(ServiceContext context)
 template <typename Body>
 grpc::Status GraspService::handle(const char* method, grpc::ServerContext* context, Body&& body) {
   const auto start = Clock::now();
+  active_calls_.fetch_add(1);
+  struct Leave {
+    std::atomic<std::size_t>& calls;
+    ~Leave() { calls.fetch_sub(1); }
+  } leave{active_calls_};
   RequestLog log;
   const auto& metadata = context->client_metadata();
   if (auto it = metadata.find("x-request-id"); it != metadata.end() && it->second.size() <= 64) {
@@ -175,7 +180,12 @@ grpc::Status GraspService::handle(const char* method, grpc::ServerContext* conte
   // (BearerAuthProcessor, see bearer_auth.hpp).
   grpc::Status status;
   try {
-    status = body(log);
+    if (refusing_new_calls_) {
+      status = grpc::Status(grpc::StatusCode::UNAVAILABLE,
+                            "the server is shutting down: send the call to another replica");
+    } else {
+      status = body(log);
+    }
   } catch (const RpcError& error) {
     status = error.status;
   } catch (const InputError& error) {

@@ -62,6 +62,12 @@ class GraspService final : public frogger::v1::GraspService::Service {
   grpc::Status Evaluate(grpc::ServerContext* context, const frogger::v1::EvaluateRequest* request,
                         frogger::v1::EvaluateResponse* response) override;
 
+  /// Shutdown: from now on every new call is answered UNAVAILABLE at once ("shutting down");
+  /// calls already inside a handler go on.
+  void refuse_new_calls() { refusing_new_calls_ = true; }
+  /// Calls inside a handler now (refused ones included while they are answered).
+  std::size_t active_calls() const { return active_calls_.load(); }
+
  private:
   struct RequestLog;
   struct PreparedRequest;
@@ -85,6 +91,8 @@ class GraspService final : public frogger::v1::GraspService::Service {
 
   ServiceContext ctx_;
   std::atomic<std::uint64_t> next_request_id_{1};
+  std::atomic<bool> refusing_new_calls_{false};
+  std::atomic<std::size_t> active_calls_{0};
 };
 
 }  // namespace frogger::server
