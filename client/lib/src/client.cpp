@@ -116,6 +116,9 @@ Client::Client(ClientOptions options) : options_(std::move(options)) {
   } catch (const std::invalid_argument& error) {
     throw ClientError("connect " + options_.target, grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, error.what()));
   }
+  credentials_ = credentials;
+  replica_arguments_ = arguments;
+  replica_arguments_.SetServiceConfigJSON(client_detail::service_config_json("pick_first", options_.max_attempts));
   channel_ = grpc::CreateCustomChannel(target, credentials, arguments);
   const auto deadline = std::chrono::system_clock::now() + options_.connect_timeout;
   if (!channel_->WaitForConnected(deadline)) {
@@ -230,6 +233,22 @@ std::string Client::register_point_cloud_file(const std::string& path, double sc
   return register_point_cloud(data.points, data.normals, viewpoints, options, info);
 }
 
+std::shared_ptr<grpc::Channel> Client::replica_channel(const client_detail::ReplicaAddress& replica) {
+  std::lock_guard lock(replica_mutex_);
+  if (auto it = replica_channels_.find(replica.target); it != replica_channels_.end()) return it->second;
+  // Replicas come and go (pods are rescheduled): the cache forgets them all past a bound.
+  constexpr std::size_t kMaxReplicaChannels = 256;
+  if (replica_channels_.size() >= kMaxReplicaChannels) replica_channels_.clear();
+  grpc::ChannelArguments arguments = replica_arguments_;
+  // The certificate names the service's host, not the replica's IP.
+  if (options_.tls && !replica.host_name.empty()) {
+    arguments.SetSslTargetNameOverride(replica.host_name);
+  }
+  auto channel = grpc::CreateCustomChannel(replica.target, credentials_, arguments);
+  replica_channels_.emplace(replica.target, channel);
+  return channel;
+}
+
 bool Client::reregister(const std::string& robot_id, const std::string& object_id) {
   std::optional<v1::RegisterRobotRequest> robot;
   std::optional<v1::RegisterObjectRequest> object;
@@ -238,9 +257,52 @@ bool Client::reregister(const std::string& robot_id, const std::string& object_i
     if (auto it = known_robots_.find(robot_id); it != known_robots_.end()) robot = it->second;
     if (auto it = known_objects_.find(object_id); it != known_objects_.end()) object = it->second;
   }
-  if (robot) register_robot(*robot);
-  if (object) register_object(*object);
-  return robot.has_value() || object.has_value();
+  if (!robot && !object) return false;
+  const std::vector<client_detail::ReplicaAddress> replicas = client_detail::replica_addresses(options_.target);
+  if (replicas.size() <= 1) {
+    if (robot) register_robot(*robot);
+    if (object) register_object(*object);
+    return true;
+  }
+  // Through the load-balanced channel the registration would reach some replica, not
+  // necessarily the one that answered NOT_FOUND (and with round_robin the retry a third one).
+  // So the models go to every replica, a few at a time; a replica that is down is skipped, and
+  // the registration fails only if no replica took it.
+  auto register_on = [&](const client_detail::ReplicaAddress& replica) -> std::pair<const char*, grpc::Status> {
+    const auto stub = v1::GraspService::NewStub(replica_channel(replica));
+    if (robot) {
+      v1::RegisterRobotResponse response;
+      auto context = make_context();
+      grpc::Status status = stub->RegisterRobot(context.get(), *robot, &response);
+      if (!status.ok()) return {"RegisterRobot", status};
+    }
+    if (object) {
+      v1::RegisterObjectResponse response;
+      auto context = make_context();
+      grpc::Status status = stub->RegisterObject(context.get(), *object, &response);
+      if (!status.ok()) return {"RegisterObject", status};
+    }
+    return {"", grpc::Status::OK};
+  };
+  constexpr std::size_t kConcurrentRegistrations = 8;
+  bool registered = false;
+  std::optional<std::pair<const char*, grpc::Status>> first_failure;
+  for (std::size_t begin = 0; begin < replicas.size(); begin += kConcurrentRegistrations) {
+    std::vector<std::future<std::pair<const char*, grpc::Status>>> sends;
+    for (std::size_t i = begin; i < std::min(replicas.size(), begin + kConcurrentRegistrations); ++i) {
+      sends.push_back(std::async(std::launch::async, register_on, replicas[i]));
+    }
+    for (auto& send : sends) {
+      auto [rpc, status] = send.get();
+      if (status.ok()) {
+        registered = true;
+      } else if (!first_failure) {
+        first_failure.emplace(rpc, status);
+      }
+    }
+  }
+  if (!registered && first_failure) throw ClientError(first_failure->first, first_failure->second);
+  return true;
 }
 
 template <typename Call>
@@ -325,8 +387,8 @@ std::vector<v1::GraspResult> Client::refine_chunked(const v1::RefineRequest& req
             break;
           } catch (const ClientError& error) {
             const grpc::StatusCode code = error.code();
-            // NOT_FOUND: refine() registered the model again, but through round_robin that may
-            // have reached another replica than the one missing it; the next send tries again.
+            // NOT_FOUND even after refine() registered the model on every replica: a replica
+            // restarted in between (or one the client cannot enumerate); the next send tries again.
             const bool transient = code == grpc::StatusCode::UNAVAILABLE ||
                                    code == grpc::StatusCode::RESOURCE_EXHAUSTED ||
                                    code == grpc::StatusCode::ABORTED || code == grpc::StatusCode::NOT_FOUND;

@@ -72,6 +72,8 @@ if(TARGET frogger_client)
   target_compile_definitions(test_engine_server PRIVATE
     FROGGER_SERVER_BINARY="$<TARGET_FILE:frogger-server>")
   target_include_directories(test_engine_server SYSTEM PRIVATE ${FROGGER_HTTPLIB_INCLUDE_DIR})
+  # channel_config.hpp: the client's replica enumeration, tested directly.
+  target_include_directories(test_engine_server PRIVATE ${PROJECT_SOURCE_DIR}/client/lib/src)
   target_link_libraries(test_engine_server PRIVATE ${FROGGER_HTTPLIB_LIBRARY})
   add_dependencies(test_engine_server frogger-server)
 

@@ -15,6 +15,7 @@
 
 #include <grpcpp/grpcpp.h>
 
+#include "channel_config.hpp"
 #include "engine_candidate_solver.hpp"
 #include "engine_result_conversion.hpp"
 #include "frogger/client/client.hpp"
@@ -574,6 +575,99 @@ TEST(ClientScaleOut, BatchSurvivesAReplicaKilledMidBatch) {
       EXPECT_EQ(replicas[static_cast<std::size_t>(r)]->terminate(std::chrono::seconds(20)), 0) << "replica " << r;
     }
   }
+}
+
+// A model registered once through a round_robin channel reaches one replica. Sequential
+// one-candidate calls then hit each replica in turn: the first that lacks the model answers
+// NOT_FOUND, and the client must register it on that replica (it registers on every replica of
+// the target), not through the channel (which lands on the next replica, and the retry on a
+// third, so that one replica would never get it). A dead replica in the list is skipped.
+TEST(ClientScaleOut, SequentialCallsReachEveryReplicaAfterOneRegistration) {
+  std::vector<int> metrics_ports;
+  std::vector<std::unique_ptr<ServerProcess>> replicas;
+  std::string targets;
+  for (int r = 0; r < 3; ++r) {
+    metrics_ports.push_back(free_port());
+    replicas.push_back(std::make_unique<ServerProcess>(std::vector<std::string>{
+        "--address", "127.0.0.1:0", "--metrics-address", "127.0.0.1:" + std::to_string(metrics_ports.back()),
+        "--threads", "1", "--log-level", "error"}));
+    ASSERT_FALSE(replicas.back()->target().empty());
+    targets += (targets.empty() ? "" : ",") + replicas.back()->target();
+  }
+  const std::string dead = "127.0.0.1:" + std::to_string(free_port());  // nothing listens there
+  ClientOptions options;
+  options.target = targets + "," + dead;
+  options.connect_timeout = std::chrono::seconds(20);
+  Client client(options);
+  const auto connect_deadline = Clock::now() + std::chrono::seconds(30);
+  for (bool all = false; !all && Clock::now() < connect_deadline;) {
+    client.list_models();
+    all = true;
+    for (int port : metrics_ports) all = all && answered_list_models(port) > 0;
+  }
+  v1::RegisterObjectRequest box;
+  box.mutable_primitive()->mutable_box()->mutable_size()->set_x(0.06);
+  box.mutable_primitive()->mutable_box()->mutable_size()->set_y(0.06);
+  box.mutable_primitive()->mutable_box()->mutable_size()->set_z(0.1);
+  const std::string box_id = client.register_object(box);
+
+  const RobotModelPtr robot = load_builtin_robot("allegro_rh");
+  v1::RefineRequest request;
+  request.set_robot_id("allegro_rh");
+  request.set_object_id(box_id);
+  *request.mutable_options() = fast_options(1, 10);
+  for (v1::Candidate& candidate :
+       sampled_candidates(robot, ObjectModel::from_primitive(Primitive::box(Eigen::Vector3d(0.06, 0.06, 0.1))), 1, 5)) {
+    *request.add_candidates() = std::move(candidate);
+  }
+  // Nine calls: round_robin gives each live replica three first attempts.
+  for (int call = 0; call < 9; ++call) ASSERT_EQ(client.refine(request).size(), 1u) << "call " << call;
+  for (std::size_t r = 0; r < replicas.size(); ++r) {
+    EXPECT_GT(refined_candidates(metrics_ports[r]), 0) << "replica " << r << " never refined";
+    ClientOptions one;
+    one.target = replicas[r]->target();
+    Client direct(one);
+    const v1::ListModelsResponse models = direct.list_models();
+    bool has_box = false;
+    for (const v1::ObjectInfo& object : models.objects()) has_box = has_box || object.object_id() == box_id;
+    EXPECT_TRUE(has_box) << "replica " << r << " lacks the object";
+  }
+  // With no call in flight a replica exits at once after SIGTERM (drain period 0 here), though
+  // this client still holds idle connections to it: the server does not wait for idle clients
+  // to close them (gRPC's Shutdown(deadline) alone waited up to --drain-timeout, 20 s).
+  for (std::size_t r = 0; r < replicas.size(); ++r) {
+    EXPECT_EQ(replicas[r]->terminate(std::chrono::seconds(10)), 0) << "replica " << r;
+  }
+}
+
+TEST(ClientScaleOut, ReplicaAddressesEnumerateListsAndResolvedNames) {
+  using client_detail::replica_addresses;
+  const auto list = replica_addresses("127.0.0.1:1,127.0.0.2:2");
+  ASSERT_EQ(list.size(), 2u);
+  EXPECT_EQ(list[0].target, "ipv4:127.0.0.1:1");
+  EXPECT_EQ(list[1].target, "ipv4:127.0.0.2:2");
+  const auto v6 = replica_addresses("[::1]:5,[::2]:6");
+  ASSERT_EQ(v6.size(), 2u);
+  EXPECT_EQ(v6[1].target, "ipv6:[::2]:6");
+  const auto uri = replica_addresses("ipv4:10.0.0.1:7,10.0.0.2:7");
+  ASSERT_EQ(uri.size(), 2u);
+  EXPECT_EQ(uri[1].target, "ipv4:10.0.0.2:7");
+  // A dns: name is resolved now (localhost: the loopback address(es), deduplicated).
+  for (const std::string target : {"dns:///localhost:50051", "dns://8.8.8.8/localhost:50051"}) {
+    const auto resolved = replica_addresses(target);
+    ASSERT_FALSE(resolved.empty()) << target;
+    for (const auto& replica : resolved) {
+      EXPECT_TRUE(replica.target == "ipv4:127.0.0.1:50051" || replica.target == "ipv6:[::1]:50051") << replica.target;
+      EXPECT_EQ(replica.host_name, "localhost");
+    }
+  }
+  // One server (pick_first), resolvers the client cannot enumerate, unresolvable names: none.
+  EXPECT_TRUE(replica_addresses("127.0.0.1:50051").empty());
+  EXPECT_TRUE(replica_addresses("localhost:50051").empty());
+  EXPECT_TRUE(replica_addresses("dns:localhost:50051").empty());  // no "//": one server, pick_first
+  EXPECT_TRUE(replica_addresses("unix:/tmp/frogger.sock").empty());
+  EXPECT_TRUE(replica_addresses("dns:///no-such-host.invalid:1").empty());
+  EXPECT_TRUE(replica_addresses("dns:///localhost").empty());
 }
 
 TEST(ClientScaleOut, BadTargetListsAreRejectedWithTheField) {

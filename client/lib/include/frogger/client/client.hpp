@@ -9,7 +9,9 @@
 //
 // Models are remembered once registered: when a call answers NOT_FOUND for a robot or object
 // this client registered (a restarted or fresh replica has an empty cache), the client
-// registers it again and retries the call once. Ids are content hashes, so they do not change.
+// registers it again — on every replica when the target names several (a replica list, or a
+// dns: name resolved now), since a load-balanced registration could miss the replica that
+// lacks it — and retries the call once. Ids are content hashes, so they do not change.
 // Every failure throws ClientError (status code + the server's message).
 //
 // Thread-safe: one Client may be used by many threads at once (calls share one channel).
@@ -26,11 +28,17 @@
 #include <vector>
 
 #include <grpcpp/channel.h>
+#include <grpcpp/security/credentials.h>
+#include <grpcpp/support/channel_arguments.h>
 
 #include "frogger/client/client_error.hpp"
 #include "frogger/v1/frogger.grpc.pb.h"
 
 namespace frogger {
+
+namespace client_detail {
+struct ReplicaAddress;
+}
 
 struct ClientOptions {
   /// Where the server is: HOST:PORT, any gRPC target URI (e.g. dns:///frogger-headless:50051 for
@@ -151,8 +159,11 @@ class Client {
 
  private:
   std::unique_ptr<grpc::ClientContext> make_context() const;
-  /// Re-registers the remembered models among (robot_id, object_id); false if none is known.
+  /// Re-registers the remembered models among (robot_id, object_id) — on every replica the
+  /// target names when it names several, else through the channel; false if none is known.
   bool reregister(const std::string& robot_id, const std::string& object_id);
+  /// A pick_first channel to one replica (cached).
+  std::shared_ptr<grpc::Channel> replica_channel(const client_detail::ReplicaAddress& replica);
   /// Runs `call` and, on NOT_FOUND for a model this client knows, re-registers and retries once.
   template <typename Call>
   grpc::Status with_reregistration(const std::string& robot_id, const std::string& object_id,
@@ -164,6 +175,10 @@ class Client {
   std::mutex known_mutex_;
   std::map<std::string, v1::RegisterRobotRequest> known_robots_;
   std::map<std::string, v1::RegisterObjectRequest> known_objects_;
+  std::shared_ptr<grpc::ChannelCredentials> credentials_;
+  grpc::ChannelArguments replica_arguments_;
+  std::mutex replica_mutex_;
+  std::map<std::string, std::shared_ptr<grpc::Channel>> replica_channels_;
 };
 
 }  // namespace frogger
