@@ -41,9 +41,16 @@ target_link_libraries(frogger_server_core
 
 # Evaluate's physics check (EvaluateRequest.simulation) when engine/sim is built; without it
 # the server answers such requests UNIMPLEMENTED.
+# Render's pictures too when engine/sim's offscreen renderer is built (OSMesa, libpng); without
+# it Render answers UNIMPLEMENTED.
 if(TARGET frogger_sim)
   target_link_libraries(frogger_server_core PRIVATE frogger_sim)
-  set_source_files_properties(grasp_simulator.cpp PROPERTIES COMPILE_DEFINITIONS FROGGER_WITH_SIM=1)
+  set(frogger_simulator_definitions FROGGER_WITH_SIM=1)
+  if(TARGET frogger_sim_render)
+    target_link_libraries(frogger_server_core PRIVATE frogger_sim_render)
+    list(APPEND frogger_simulator_definitions FROGGER_WITH_RENDER=1)
+  endif()
+  set_source_files_properties(grasp_simulator.cpp PROPERTIES COMPILE_DEFINITIONS "${frogger_simulator_definitions}")
 endif()
 
 add_executable(frogger-server main.cpp)

@@ -43,6 +43,8 @@ struct CandidateJob {
   std::uint64_t seed = 0;   ///< candidate_seed(settings->seed, index)
   /// Evaluate: also run the physics check (null: no simulation). Shared by the request's jobs.
   std::shared_ptr<const SimulationRequest> simulation;
+  /// Render: draw the evaluated grasp (null: no picture); `simulation` is then set too.
+  std::shared_ptr<const PictureRequest> picture;
 };
 
 /// What one job produced: a result, or the status that ends the request (INVALID_ARGUMENT for
@@ -53,6 +55,7 @@ struct SolveOutcome {
   frogger::v1::GraspResult result;
   std::uint32_t solves = 1;  ///< initial guesses tried (Generate trials)
   double wall_time_s = 0.0;  ///< measured by the server around the solver call
+  Picture picture;           ///< Render's picture (empty otherwise)
 };
 
 class CandidateSolver {

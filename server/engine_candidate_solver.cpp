@@ -87,6 +87,8 @@ SolveOutcome EngineCandidateSolver::evaluate(const CandidateJob& job, const Stop
   SolveOutcome outcome;
   Eigen::VectorXd q;
   Eigen::Matrix3d R_ref;
+  Eigen::Matrix3Xd p_OC;
+  Eigen::Matrix3Xd n_O;
   {
     // The workspace goes back to the pool before the (much longer) physics check.
     const std::shared_ptr<ScenePool> pool = pool_for(job);
@@ -98,6 +100,14 @@ SolveOutcome EngineCandidateSolver::evaluate(const CandidateJob& job, const Stop
     outcome.result.mutable_q()->Assign(q_absolute.data(), q_absolute.data() + q_absolute.size());
     fill_pose(base_pose(robot, workspace->kinematics, q), outcome.result.mutable_base_pose());
     fill_evaluation(robot, evaluation, &outcome.result);
+    p_OC = evaluation.contact_points_O;
+    n_O = evaluation.contact_normals_O;
+  }
+  if (job.picture != nullptr) {
+    // Render: the picture of the grasp as evaluated, its contacts marked (no physics check).
+    if (stop.stop_requested()) return stopped_outcome();
+    outcome.picture = simulator_.render(job, q, R_ref, p_OC, n_O);
+    return outcome;
   }
   if (job.simulation != nullptr) {
     // In the chart of the configuration as received (configuration_from_absolute_q, then

@@ -5,7 +5,7 @@
 // reaches the engine as RefineControls::cancel (cancellation) and as a time limit (deadline).
 //
 // Evaluate with a simulation request also runs the physics check (GraspSimulator) at the
-// evaluated configuration.
+// evaluated configuration; a Render job draws the evaluated grasp instead (GraspSimulator::render).
 //
 // Deterministic: a result depends on the job's (configuration, seed) and the scene only — the
 // same as frogger::refine() in-process with RefineControls::seed = job.seed — as long as no

@@ -152,6 +152,7 @@ struct GraspService::PreparedRequest {
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
   std::shared_ptr<const RefineSettings> settings;
   std::shared_ptr<const SimulationRequest> simulation;  ///< Evaluate's physics check, or null
+  std::shared_ptr<const PictureRequest> picture;        ///< Render's picture, or null
 };
 
 GraspService::GraspService(ServiceContext context)
@@ -288,7 +289,8 @@ WorkerPool::Job GraspService::make_job(JobKind kind, std::shared_ptr<const Candi
 grpc::Status GraspService::run_batch(
     JobKind kind, grpc::ServerContext* context, const PreparedRequest& prepared,
     const google::protobuf::RepeatedPtrField<v1::Candidate>& candidates,
-    const char* candidates_field, google::protobuf::RepeatedPtrField<v1::GraspResult>* results) {
+    const char* candidates_field, google::protobuf::RepeatedPtrField<v1::GraspResult>* results,
+    std::vector<Picture>* pictures) {
   const std::size_t count = static_cast<std::size_t>(candidates.size());
   if (count == 0) return invalid_argument(std::string(candidates_field) + ": at least one is required");
 
@@ -308,10 +310,12 @@ grpc::Status GraspService::run_batch(
     job->index = static_cast<std::uint32_t>(i);
     job->seed = candidate_seed(prepared.settings->seed, i);
     job->simulation = prepared.simulation;
+    job->picture = prepared.picture;
     jobs.push_back(make_job(kind, std::move(job), stop, outcomes));
   }
   if (!ctx_.pool->try_submit(jobs)) return resource_exhausted(count, *ctx_.pool);
 
+  if (pictures != nullptr) pictures->assign(count, Picture{});
   results->Clear();
   results->Reserve(static_cast<int>(count));
   for (std::size_t i = 0; i < count; ++i) results->Add();
@@ -352,6 +356,7 @@ grpc::Status GraspService::run_batch(
     outcome->result.set_solve_time(outcome->result.solve_time() > 0.0 ? outcome->result.solve_time()
                                                                        : outcome->wall_time_s);
     results->Mutable(static_cast<int>(index))->Swap(&outcome->result);
+    if (pictures != nullptr) (*pictures)[index] = std::move(outcome->picture);
   }
   if (skipped > 0) {
     if (context->IsCancelled()) return {grpc::StatusCode::CANCELLED, "cancelled by the client or its deadline"};
@@ -490,6 +495,71 @@ grpc::Status GraspService::Evaluate(grpc::ServerContext* context,
     }
     return run_batch(JobKind::kEvaluate, context, prepared, request->grasps(), "grasps",
                      response->mutable_results());
+  });
+}
+
+namespace {
+
+// A RenderRequest size option: unset takes `fallback`; set values must be in [lo, hi].
+int picture_size(bool set, std::uint32_t value, int fallback, std::uint32_t lo, std::uint32_t hi,
+                 const char* field) {
+  if (!set) return fallback;
+  require(value >= lo && value <= hi, std::string(field) + ": must be in [" + std::to_string(lo) + ", " +
+                                          std::to_string(hi) + "] (got " + std::to_string(value) + ")");
+  return static_cast<int>(value);
+}
+
+}  // namespace
+
+grpc::Status GraspService::Render(grpc::ServerContext* context, const v1::RenderRequest* request,
+                                  v1::RenderResponse* response) {
+  return handle("Render", context, [&](RequestLog& log) {
+    log.candidates = 1;
+    PreparedRequest prepared =
+        prepare(request->robot_id(), request->object_id(),
+                request->has_object_pose() ? &request->object_pose() : nullptr,
+                request->options(), context, log);
+    // Bounded so that one request cannot occupy a worker for long or build a huge image: at
+    // most 4 views of 1024 × 1024 (a default picture, 2 × 2 views of 480 × 360, takes well under
+    // a second of software rendering).
+    auto picture = std::make_shared<PictureRequest>();
+    picture->view_width = picture_size(request->has_view_width(), request->view_width(), 480, 16, 1024, "view_width");
+    picture->view_height =
+        picture_size(request->has_view_height(), request->view_height(), 360, 16, 1024, "view_height");
+    picture->columns = picture_size(request->has_columns(), request->columns(), 2, 1, 4, "columns");
+    picture->squeezed = request->squeezed();
+    require(request->has_grasp(), "grasp: required (the configuration to draw)");
+    // Named "grasp" (not "grasp[0]") before the batch machinery sees it.
+    (void)to_configuration(*prepared.robot.model, request->grasp(), "grasp");
+    // Checked after the input, so that a client's mistakes read the same on every build.
+    if (!GraspSimulator::can_render()) {
+      return grpc::Status(grpc::StatusCode::UNIMPLEMENTED,
+                          "render: this server was built without MuJoCo and OSMesa offscreen rendering "
+                          "(no pictures); `frogger render` draws a saved grasp where they are installed");
+    }
+    auto simulation = std::make_shared<SimulationRequest>();  // default options: the squeeze's
+    simulation->object_id = prepared.object.id;
+    simulation->object_pieces = prepared.object.convex_pieces;
+    prepared.simulation = std::move(simulation);
+    prepared.picture = std::move(picture);
+
+    google::protobuf::RepeatedPtrField<v1::Candidate> grasps;
+    *grasps.Add() = request->grasp();
+    google::protobuf::RepeatedPtrField<v1::GraspResult> results;
+    std::vector<Picture> pictures;
+    const grpc::Status status = run_batch(JobKind::kEvaluate, context, prepared, grasps, "grasp", &results, &pictures);
+    if (!status.ok()) return status;
+    v1::GraspResult& result = *results.Mutable(0);
+    if (result.has_error()) {
+      return grpc::Status(static_cast<grpc::StatusCode>(result.error().code()), result.error().message());
+    }
+    Picture& drawn = pictures.at(0);
+    if (drawn.png.empty()) return grpc::Status(grpc::StatusCode::INTERNAL, "render: the solver drew no picture");
+    response->set_png(std::move(drawn.png));
+    response->set_width(drawn.width);
+    response->set_height(drawn.height);
+    response->mutable_grasp()->Swap(&result);
+    return grpc::Status::OK;
   });
 }
 

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <spdlog/logger.h>
 
@@ -61,6 +62,8 @@ class GraspService final : public frogger::v1::GraspService::Service {
                         grpc::ServerWriter<frogger::v1::GenerateResponse>* writer) override;
   grpc::Status Evaluate(grpc::ServerContext* context, const frogger::v1::EvaluateRequest* request,
                         frogger::v1::EvaluateResponse* response) override;
+  grpc::Status Render(grpc::ServerContext* context, const frogger::v1::RenderRequest* request,
+                      frogger::v1::RenderResponse* response) override;
 
  private:
   struct RequestLog;
@@ -81,7 +84,8 @@ class GraspService final : public frogger::v1::GraspService::Service {
                          const PreparedRequest& prepared,
                          const google::protobuf::RepeatedPtrField<frogger::v1::Candidate>& candidates,
                          const char* candidates_field,
-                         google::protobuf::RepeatedPtrField<frogger::v1::GraspResult>* results);
+                         google::protobuf::RepeatedPtrField<frogger::v1::GraspResult>* results,
+                         std::vector<Picture>* pictures = nullptr);
 
   ServiceContext ctx_;
   std::atomic<std::uint64_t> next_request_id_{1};

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <map>
 #include <mutex>
+#include <stdexcept>
 #include <string>
 
 #include "common/error.hpp"
@@ -11,6 +12,9 @@
 #include "sim/grasp_simulation.hpp"
 #include "sim/object_collision.hpp"
 #include "sim/sim_scene.hpp"
+#endif
+#ifdef FROGGER_WITH_RENDER
+#include "sim/grasp_renderer.hpp"
 #endif
 
 namespace frogger::server {
@@ -111,8 +115,30 @@ struct GraspSimulator::Impl {
   static constexpr std::size_t kMaxObjects = 64;
   std::mutex mutex;
   std::map<std::string, std::shared_ptr<const ObjectCollisionGeometry>> geometries;
+  // The scene of job's grasp at q; SimSceneSpec's offscreen size is the picture's view size.
+  std::unique_ptr<SimScene> scene(const CandidateJob& job, const Eigen::VectorXd& q, const Eigen::Matrix3d& R_ref) {
+    const std::shared_ptr<const ObjectCollisionGeometry> built = geometry(job);
+    SimSceneSpec spec;
+    spec.robot = job.robot;
+    spec.object = job.object;
+    spec.object_geometry = *built;
+    spec.X_WO = job.X_WO;
+    spec.q = q;
+    spec.R_ref = R_ref;
+    spec.table = !job.robot->has_floating_base();  // an arm stands on the table, as in the CLI
+    spec.options = to_sim_options(job.simulation->options, "simulation");
+    if (job.picture != nullptr) {
+      spec.offscreen_width = job.picture->view_width;
+      spec.offscreen_height = job.picture->view_height;
+    }
+    const std::lock_guard<std::mutex> lock(compile_mutex);
+    return std::make_unique<SimScene>(std::move(spec));
+  }
+
   // MuJoCo's XML compiler is not documented as thread-safe: one scene compiles at a time.
   std::mutex compile_mutex;
+  // One OSMesa context (software OpenGL) draws at a time.
+  std::mutex render_mutex;
 };
 
 GraspSimulator::GraspSimulator() : impl_(std::make_unique<Impl>()) {}
@@ -127,28 +153,51 @@ void GraspSimulator::check_options(const v1::SimulationOptions& options, const s
 bool GraspSimulator::simulate(const CandidateJob& job, const Eigen::VectorXd& q, const Eigen::Matrix3d& R_ref,
                               const std::function<bool()>& should_stop, v1::SimulationResult* result) {
   require(job.simulation != nullptr, "simulate: the job has no simulation request");
-  const std::shared_ptr<const ObjectCollisionGeometry> geometry = impl_->geometry(job);
-  SimSceneSpec spec;
-  spec.robot = job.robot;
-  spec.object = job.object;
-  spec.object_geometry = *geometry;
-  spec.X_WO = job.X_WO;
-  spec.q = q;
-  spec.R_ref = R_ref;
-  spec.table = !job.robot->has_floating_base();  // an arm stands on the table, as in the CLI
-  spec.options = to_sim_options(job.simulation->options, "simulation");
-  std::unique_ptr<SimScene> scene;
-  {
-    const std::lock_guard<std::mutex> lock(impl_->compile_mutex);
-    scene = std::make_unique<SimScene>(std::move(spec));
-  }
+  const std::unique_ptr<SimScene> scene = impl_->scene(job, q, R_ref);
   try {
-    fill_result(simulate_grasp(*scene, should_stop), geometry->kind, result);
+    fill_result(simulate_grasp(*scene, should_stop), impl_->geometry(job)->kind, result);
   } catch (const SimulationCancelled&) {
     return false;
   }
   return true;
 }
+
+#ifdef FROGGER_WITH_RENDER
+bool GraspSimulator::can_render() { return true; }
+
+Picture GraspSimulator::render(const CandidateJob& job, const Eigen::VectorXd& q, const Eigen::Matrix3d& R_ref,
+                               const Eigen::Matrix3Xd& p_OC, const Eigen::Matrix3Xd& n_O) {
+  require(job.simulation != nullptr && job.picture != nullptr, "render: the job has no picture request");
+  const PictureRequest& request = *job.picture;
+  const std::unique_ptr<SimScene> scene = impl_->scene(job, q, R_ref);
+  MjDataPtr data = scene->make_data();
+  if (request.squeezed) squeeze_and_settle(*scene, *data);
+  const Eigen::Isometry3d X_WO = request.squeezed ? scene->object_pose(*data) : job.X_WO;
+  const Eigen::Matrix3Xd points_W = X_WO * p_OC;
+  const Eigen::Matrix3Xd normals_W = X_WO.linear() * n_O;
+  RenderOptions options;
+  options.view_width = request.view_width;
+  options.view_height = request.view_height;
+  options.columns = request.columns;
+  RgbImage image;
+  {
+    const std::lock_guard<std::mutex> lock(impl_->render_mutex);
+    image = render_grasp(*scene, *data, points_W, normals_W, options);
+  }
+  Picture picture;
+  picture.png = encode_png(image);
+  picture.width = static_cast<std::uint32_t>(image.width);
+  picture.height = static_cast<std::uint32_t>(image.height);
+  return picture;
+}
+#else
+bool GraspSimulator::can_render() { return false; }
+
+Picture GraspSimulator::render(const CandidateJob&, const Eigen::VectorXd&, const Eigen::Matrix3d&,
+                               const Eigen::Matrix3Xd&, const Eigen::Matrix3Xd&) {
+  throw std::runtime_error("render: this server was built without OSMesa/libpng offscreen rendering");
+}
+#endif
 
 #else  // built without MuJoCo
 
@@ -166,6 +215,13 @@ void GraspSimulator::check_options(const v1::SimulationOptions&, const std::stri
 bool GraspSimulator::simulate(const CandidateJob&, const Eigen::VectorXd&, const Eigen::Matrix3d&,
                               const std::function<bool()>&, v1::SimulationResult*) {
   throw InputError("simulation: this server was built without MuJoCo (no physics check)");
+}
+
+bool GraspSimulator::can_render() { return false; }
+
+Picture GraspSimulator::render(const CandidateJob&, const Eigen::VectorXd&, const Eigen::Matrix3d&,
+                               const Eigen::Matrix3Xd&, const Eigen::Matrix3Xd&) {
+  throw std::runtime_error("render: this server was built without MuJoCo (no pictures)");
 }
 
 #endif

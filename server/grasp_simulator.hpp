@@ -29,6 +29,8 @@ class GraspSimulator {
 
   /// True when this server was built with MuJoCo (FROGGER_WITH_MUJOCO).
   static bool available();
+  /// True when it can also draw pictures (MuJoCo, OSMesa and libpng: engine/sim's renderer).
+  static bool can_render();
 
   /// Throws InputError naming the field ("simulation.squeeze_depth: ...") unless every set
   /// option is finite and in range. Only meaningful when available().
@@ -39,6 +41,13 @@ class GraspSimulator {
   /// is then incomplete). InputError when MuJoCo rejects the scene.
   bool simulate(const CandidateJob& job, const Eigen::VectorXd& q, const Eigen::Matrix3d& R_ref,
                 const std::function<bool()>& should_stop, frogger::v1::SimulationResult* result);
+
+  /// The picture of job's grasp at q (chart R_ref) with the contacts p_OC / inward normals n_O
+  /// (3 × n, object frame) marked, as `frogger render` draws a saved grasp; job.picture and
+  /// job.simulation must be set. One picture is drawn at a time (one software OpenGL context).
+  /// InputError when MuJoCo rejects the scene; std::runtime_error without can_render().
+  Picture render(const CandidateJob& job, const Eigen::VectorXd& q, const Eigen::Matrix3d& R_ref,
+                 const Eigen::Matrix3Xd& p_OC, const Eigen::Matrix3Xd& n_O);
 
  private:
   struct Impl;

@@ -128,20 +128,35 @@ RgbImage render_grasp(const SimScene& scene, const mjData& data, const Eigen::Ma
   return image;
 }
 
-void write_png(const RgbImage& image, const std::filesystem::path& path) {
+namespace {
+
+// libpng's output callback: appends to the std::string behind png_get_io_ptr. An allocation
+// failure must not unwind through libpng's C frames: it becomes a png_error (longjmp).
+void append_png_bytes(png_structp png, png_bytep data, png_size_t length) {
+  auto* out = static_cast<std::string*>(png_get_io_ptr(png));
+  try {
+    out->append(reinterpret_cast<const char*>(data), length);
+  } catch (...) {
+    png_error(png, "out of memory");
+  }
+}
+
+void flush_nothing(png_structp) {}
+
+}  // namespace
+
+std::string encode_png(const RgbImage& image) {
   require(image.width > 0 && image.height > 0 &&
               image.rgb.size() == static_cast<size_t>(image.width) * static_cast<size_t>(image.height) * 3,
-          "write_png: the image is empty or inconsistent");
-  std::FILE* file = std::fopen(path.c_str(), "wb");
-  require(file != nullptr, "--png: cannot open '" + path.string() + "' for writing");
+          "encode_png: the image is empty or inconsistent");
+  std::string out;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png != nullptr ? png_create_info_struct(png) : nullptr;
   if (png == nullptr || info == nullptr || setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
-    std::fclose(file);
-    throw InputError("--png: writing '" + path.string() + "' failed");
+    throw std::runtime_error("encode_png: libpng failed");
   }
-  png_init_io(png, file);
+  png_set_write_fn(png, &out, append_png_bytes, flush_nothing);
   png_set_IHDR(png, info, static_cast<png_uint_32>(image.width), static_cast<png_uint_32>(image.height), 8,
                PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
@@ -150,7 +165,16 @@ void write_png(const RgbImage& image, const std::filesystem::path& path) {
   }
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
-  require(std::fclose(file) == 0, "--png: closing '" + path.string() + "' failed");
+  return out;
+}
+
+void write_png(const RgbImage& image, const std::filesystem::path& path) {
+  const std::string bytes = encode_png(image);
+  std::FILE* file = std::fopen(path.c_str(), "wb");
+  require(file != nullptr, "--png: cannot open '" + path.string() + "' for writing");
+  const bool written = std::fwrite(bytes.data(), 1, bytes.size(), file) == bytes.size();
+  const bool closed = std::fclose(file) == 0;
+  require(written && closed, "--png: writing '" + path.string() + "' failed");
 }
 
 }  // namespace frogger

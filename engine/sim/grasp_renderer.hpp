@@ -4,6 +4,7 @@
 // pointing into the object). Offscreen (OSMesa): no display needed.
 
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -39,6 +40,9 @@ struct RgbImage {
 /// InputError for bad options; std::runtime_error when no OpenGL context can be made.
 RgbImage render_grasp(const SimScene& scene, const mjData& data, const Eigen::Matrix3Xd& contact_points_W,
                       const Eigen::Matrix3Xd& contact_normals_W, const RenderOptions& options = {});
+
+/// The image as the bytes of an 8-bit RGB PNG file (in memory). InputError for an empty image.
+std::string encode_png(const RgbImage& image);
 
 /// Writes the image as an 8-bit RGB PNG; InputError naming the path when it cannot.
 void write_png(const RgbImage& image, const std::filesystem::path& path);

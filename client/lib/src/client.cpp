@@ -505,4 +505,14 @@ std::vector<v1::GraspResult> Client::evaluate(const v1::EvaluateRequest& request
           std::make_move_iterator(response.mutable_results()->end())};
 }
 
+v1::RenderResponse Client::render(const v1::RenderRequest& request) {
+  v1::RenderResponse response;
+  throw_unless_ok("Render", with_reregistration(request.robot_id(), request.object_id(), [&] {
+                    response.Clear();
+                    auto context = make_context();
+                    return stub_->Render(context.get(), request, &response);
+                  }));
+  return response;
+}
+
 }  // namespace frogger

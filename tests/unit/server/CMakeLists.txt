@@ -75,6 +75,18 @@ if(TARGET frogger_client)
   target_link_libraries(test_engine_server PRIVATE ${FROGGER_HTTPLIB_LIBRARY})
   add_dependencies(test_engine_server frogger-server)
 
+  # Render: pictures when engine/sim's offscreen renderer is built, else UNIMPLEMENTED.
+  frogger_add_test(test_server_render
+    SOURCES test_server_render.cpp
+    LIBS frogger_client
+    LABELS integration)
+  target_compile_definitions(test_server_render PRIVATE
+    FROGGER_SERVER_BINARY="$<TARGET_FILE:frogger-server>")
+  if(TARGET frogger_sim_render)
+    target_compile_definitions(test_server_render PRIVATE FROGGER_WITH_RENDER=1)
+  endif()
+  add_dependencies(test_server_render frogger-server)
+
   # Evaluate's physics check against engine/sim in-process (needs MuJoCo).
   if(TARGET frogger_sim)
     frogger_add_test(test_server_simulation

@@ -147,6 +147,11 @@ class Client {
   /// Metrics and violations of given grasps, no refinement.
   std::vector<v1::GraspResult> evaluate(const v1::EvaluateRequest& request);
 
+  /// A picture of one grasp (RenderResponse: PNG bytes, the image size, the grasp's evaluation),
+  /// the views `frogger render` draws. ClientError UNIMPLEMENTED from a server built without
+  /// MuJoCo and OSMesa.
+  v1::RenderResponse render(const v1::RenderRequest& request);
+
   const std::shared_ptr<grpc::Channel>& channel() const { return channel_; }
 
  private:

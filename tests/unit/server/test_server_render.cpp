@@ -1,0 +1,140 @@
+// The Render RPC on the real frogger-server through frogger::Client (label integration): with
+// engine/sim's offscreen renderer in the build (FROGGER_WITH_RENDER) a grasp comes back as a
+// PNG of the requested size, the same request gives the same bytes and another grasp other
+// ones; without it the answer is UNIMPLEMENTED saying why. On both builds bad sizes, a missing
+// or malformed grasp and unknown models are refused naming the field, before any work.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdint>
+#include <limits>
+#include <string>
+
+#include "frogger/client/client.hpp"
+#include "server_process.hpp"
+
+namespace frogger {
+namespace {
+
+using frogger::testing::ServerProcess;
+
+#ifdef FROGGER_WITH_RENDER
+constexpr bool kCanRender = true;
+#else
+constexpr bool kCanRender = false;
+#endif
+
+std::uint32_t big_endian_u32(const std::string& bytes, std::size_t at) {
+  std::uint32_t value = 0;
+  for (std::size_t i = 0; i < 4; ++i) value = (value << 8) | static_cast<unsigned char>(bytes.at(at + i));
+  return value;
+}
+
+class ServerRender : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    server_ = new ServerProcess({"--address", "127.0.0.1:0", "--metrics-address", "off", "--threads", "2",
+                                 "--log-level", "error", "--drain-timeout", "10"});
+  }
+  static void TearDownTestSuite() {
+    EXPECT_EQ(server_->terminate(std::chrono::seconds(20)), 0);
+    delete server_;
+    server_ = nullptr;
+  }
+  void SetUp() override { ASSERT_FALSE(server_->target().empty()) << "frogger-server did not start"; }
+  static ClientOptions options() {
+    ClientOptions o;
+    o.target = server_->target();
+    o.connect_timeout = std::chrono::milliseconds(10000);
+    o.call_timeout = std::chrono::milliseconds(60000);
+    return o;
+  }
+  // allegro_rh at its nominal configuration beside the analytic sphere.
+  static v1::RenderRequest request(Client& client) {
+    const v1::RobotInfo robot = client.get_robot("allegro_rh");
+    v1::RenderRequest r;
+    r.set_robot_id("allegro_rh");
+    r.set_object_id("analytic_sphere");
+    r.mutable_grasp()->mutable_q()->mutable_values()->Assign(robot.nominal_q().begin(), robot.nominal_q().end());
+    return r;
+  }
+  static ClientError refused(Client& client, const v1::RenderRequest& r) {
+    try {
+      client.render(r);
+    } catch (const ClientError& error) {
+      return error;
+    }
+    ADD_FAILURE() << "Render succeeded";
+    return ClientError("Render", grpc::Status::OK);
+  }
+
+  static inline ServerProcess* server_ = nullptr;
+};
+
+TEST_F(ServerRender, DrawsAPngOfTheRequestedSizeOrSaysWhyNot) {
+  Client client(options());
+  v1::RenderRequest r = request(client);
+  r.set_view_width(64);
+  r.set_view_height(48);
+  r.set_columns(4);
+  if (!kCanRender) {
+    const ClientError error = refused(client, r);
+    EXPECT_EQ(error.code(), grpc::StatusCode::UNIMPLEMENTED);
+    EXPECT_NE(error.server_message().find("OSMesa"), std::string::npos) << error.what();
+    return;
+  }
+  const v1::RenderResponse picture = client.render(r);
+  const std::string& png = picture.png();
+  ASSERT_GT(png.size(), 33u);
+  EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  EXPECT_EQ(png.substr(12, 4), "IHDR");
+  // Four views of 64 × 48 in one row.
+  EXPECT_EQ(big_endian_u32(png, 16), 256u);
+  EXPECT_EQ(big_endian_u32(png, 20), 48u);
+  EXPECT_EQ(picture.width(), 256u);
+  EXPECT_EQ(picture.height(), 48u);
+  // The evaluation of the grasp drawn, as Evaluate gives it: one contact per fingertip.
+  EXPECT_EQ(picture.grasp().contacts_size(), 4);
+  EXPECT_EQ(client.render(r).png(), png) << "the same request drew another picture";
+
+  // Another grasp (the hand 5 cm further along x) is another picture. (The default size, 2 × 2
+  // views of 480 × 360, is checked by the Python client's test.)
+  r.mutable_grasp()->mutable_q()->set_values(0, r.grasp().q().values(0) + 0.05);
+  EXPECT_NE(client.render(r).png(), png);
+}
+
+TEST_F(ServerRender, BadInputIsRefusedNamingTheFieldOnEveryBuild) {
+  Client client(options());
+  const v1::RenderRequest good = request(client);
+  const auto expect_invalid = [&](const v1::RenderRequest& r, const std::string& field) {
+    const ClientError error = refused(client, r);
+    EXPECT_EQ(error.code(), grpc::StatusCode::INVALID_ARGUMENT) << error.what();
+    EXPECT_NE(error.server_message().find(field), std::string::npos) << error.what();
+  };
+  v1::RenderRequest r = good;
+  r.set_view_width(5000);  // beyond 1024: a hostile size
+  expect_invalid(r, "view_width");
+  r = good;
+  r.set_view_height(8);
+  expect_invalid(r, "view_height");
+  r = good;
+  r.set_columns(0);
+  expect_invalid(r, "columns");
+  r = good;
+  r.clear_grasp();
+  expect_invalid(r, "grasp");
+  r = good;
+  r.mutable_grasp()->mutable_q()->mutable_values()->RemoveLast();
+  expect_invalid(r, "grasp.q");
+  r = good;
+  r.mutable_grasp()->mutable_q()->set_values(7, std::numeric_limits<double>::quiet_NaN());
+  expect_invalid(r, "grasp.q");
+  r = good;
+  r.set_object_id("sha256:" + std::string(64, '0'));
+  EXPECT_EQ(refused(client, r).code(), grpc::StatusCode::NOT_FOUND);
+  // The server still serves.
+  EXPECT_TRUE(client.healthy());
+}
+
+}  // namespace
+}  // namespace frogger
