@@ -23,10 +23,10 @@ from .channel import make_aio_channel, make_channel, service_config, target_stri
 from .client import DEFAULT_CHUNK_SIZE, Client
 from .errors import BatchError, FieldViolation, FroggerError
 from .models import GraspObject, Robot
-from .results import VIOLATION_NAMES, RefineResults, StreamedGrasp
+from .results import VIOLATION_NAMES, Picture, RefineResults, StreamedGrasp
 from .streaming import RefineStream
 
 __all__ = ["AUTO", "AsyncClient", "BatchError", "Client", "DEFAULT_CHUNK_SIZE", "FieldViolation",
-           "FroggerError", "GraspObject", "RefineResults", "RefineStream", "Robot",
+           "FroggerError", "GraspObject", "Picture", "RefineResults", "RefineStream", "Robot",
            "StreamedGrasp", "VIOLATION_NAMES", "__version__", "make_aio_channel", "make_channel",
            "pb", "service_config", "target_string"]

@@ -27,7 +27,8 @@ from .client import DEFAULT_CHUNK_SIZE, ClientCore, ModelRef, renumbered
 from .errors import BatchError, FroggerError, status_code_from_number
 from .models import (GraspObject, Robot, object_request_from_mesh, object_request_from_primitive,
                      robot_request_from_files)
-from .results import RefineResults, StreamedGrasp
+from .observations import ReconstructionLike
+from .results import Picture, RefineResults, StreamedGrasp
 
 _END = object()
 
@@ -39,11 +40,16 @@ class AsyncClient(ClientCore):
                  root_certificates: Optional[bytes] = None, timeout: Optional[float] = 60.0,
                  timeout_per_candidate: float = 5.0, max_message_mb: int = 64,
                  max_attempts: int = 8):
-        super().__init__(target, token, timeout, timeout_per_candidate, max_attempts)
+        super().__init__(target, token, timeout, timeout_per_candidate, max_attempts,
+                         root_certificates, max_message_mb)
         self._attach(make_aio_channel(target, root_certificates=root_certificates, max_message_mb=max_message_mb))
 
     async def close(self) -> None:
         await self._channel.close()
+        with self._lock:
+            replicas, self._replicas = list(self._replicas.values()), {}
+        for channel, _ in replicas:
+            await channel.close()
 
     async def __aenter__(self) -> "AsyncClient":
         return self
@@ -103,6 +109,29 @@ class AsyncClient(ClientCore):
         return self._remember_object(request, await self._unary(self._stub.RegisterObject,
                                                                 request, timeout))
 
+    async def register_point_cloud(self, points, normals=None, *, viewpoints=None,
+                                   view_of_point=None, options: ReconstructionLike = None,
+                                   timeout=AUTO) -> GraspObject:
+        """See Client.register_point_cloud."""
+        return await self.register_object_request(self._point_cloud_request(
+            points, normals, viewpoints, view_of_point, options), timeout=timeout)
+
+    async def register_depth(self, depth, K, X_WC, *, mask=None, crop=None,
+                             options: ReconstructionLike = None, timeout=AUTO) -> GraspObject:
+        """See Client.register_depth."""
+        return await self.register_object_request(self._depth_request(
+            depth, K, X_WC, mask, crop, options), timeout=timeout)
+
+    async def render(self, robot: ModelRef, obj: ModelRef, grasp, *,
+                     object_pose: PoseLike = None, options: OptionsLike = None,
+                     width: Optional[int] = None, height: Optional[int] = None,
+                     columns: Optional[int] = None, squeezed: bool = False,
+                     timeout=AUTO) -> Picture:
+        """See Client.render."""
+        request = self._render_request(robot, obj, grasp, object_pose, options, width, height,
+                                       columns, squeezed)
+        return Picture.from_message(await self._with_models(self._stub.Render, request, timeout))
+
     async def robot(self, robot: ModelRef, *, timeout=AUTO) -> Robot:
         robot_id = robot if isinstance(robot, str) else robot.id
         try:
@@ -129,12 +158,40 @@ class AsyncClient(ClientCore):
         return self._cached_robot(robot) or await self.robot(robot)
 
     async def _reregister(self, robot_id: str, object_id: str) -> bool:
-        robot_request, object_request = self._registrations(robot_id, object_id)
-        if robot_request is not None:
-            await self._unary(self._stub.RegisterRobot, robot_request)
-        if object_request is not None:
-            await self._unary(self._stub.RegisterObject, object_request)
-        return robot_request is not None or object_request is not None
+        """See Client._reregister: on every replica at once, each through its own channel."""
+        calls = self._reregistrations(robot_id, object_id)
+        if not calls:
+            return False
+        stubs, stale = self._replica_stubs(grpc.aio)
+        for channel in stale:
+            await channel.close()
+        if stubs is None:
+            for name, request in calls:
+                await self._unary(getattr(self._stub, name), request)
+            return True
+        timeout = self._unary_timeout(AUTO)
+
+        async def register(address, stub):
+            try:
+                for name, request in calls:
+                    await getattr(stub, name)(request, timeout=timeout, metadata=self._metadata)
+            except grpc.RpcError as error:
+                return address, error
+            return address, None
+
+        self._replicas_registered(list(await asyncio.gather(
+            *(register(address, stub) for address, stub in stubs))))
+        return True
+
+    async def _with_models(self, method, request, timeout=AUTO):
+        """See Client._with_models."""
+        try:
+            return await self._unary(method, request, timeout)
+        except FroggerError as error:
+            if (error.code != grpc.StatusCode.NOT_FOUND
+                    or not await self._reregister(request.robot_id, request.object_id)):
+                raise
+        return await self._unary(method, request, timeout)
 
     # -- batches ---------------------------------------------------------------------------
 
@@ -200,10 +257,9 @@ class AsyncClient(ClientCore):
                         except grpc.RpcError as rpc_error:
                             error = renumbered(self._error(rpc_error), span)
                             if plan.failed(span, error) == "reregister":
-                                for _ in range(plan.failures[span]):
-                                    if not await self._reregister(template.robot_id,
-                                                                  template.object_id):
-                                        raise error from None
+                                if not await self._reregister(template.robot_id,
+                                                              template.object_id):
+                                    raise error from None
                                 plan.retry(span)
                             continue
                         for index in store_chunk(results, span, response.results):

@@ -95,6 +95,23 @@ def _open_channel(api, target: Target, root_certificates: Optional[bytes], max_m
     return api.insecure_channel(address, options=options)
 
 
+def replica_channel(api, address: str, root_certificates: Optional[bytes], max_message_mb: int,
+                    server_name: Optional[str] = None):
+    """A channel to the one replica at ``address`` (pick_first, no retries), from ``api``
+    (``grpc`` or ``grpc.aio``): re-registration reaches exactly that replica. With TLS,
+    ``server_name`` is the name its certificate is checked against (the target's host)."""
+    max_bytes = max_message_mb * 1024 * 1024
+    options = [("grpc.max_send_message_length", max_bytes),
+               ("grpc.max_receive_message_length", max_bytes),
+               ("grpc.enable_retries", 0)]
+    if root_certificates is not None:
+        if server_name:
+            options.append(("grpc.ssl_target_name_override", server_name))
+        credentials = grpc.ssl_channel_credentials(root_certificates=root_certificates)
+        return api.secure_channel(address, credentials, options=options)
+    return api.insecure_channel(address, options=options)
+
+
 def make_channel(target: Target, *, root_certificates: Optional[bytes] = None,
                  max_message_mb: int = 64, max_attempts: int = 5) -> grpc.Channel:
     """A channel to ``target``: TLS when ``root_certificates`` (PEM bytes) are given."""

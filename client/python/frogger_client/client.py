@@ -12,15 +12,18 @@ import numpy as np
 
 from . import _health
 from ._batching import AUTO, ChunkPlan, Deadline, Span, store_chunk
-from ._inputs import (OptionsLike, PoseLike, SimulationLike, candidate_matrix, candidate_messages,
-                      candidate_rows, pose, refine_options, simulation_options)
+from ._inputs import (COORDINATE_BOUND, OptionsLike, PoseLike, SimulationLike, candidate_matrix,
+                      candidate_messages, candidate_rows, pose, refine_options,
+                      simulation_options)
 from ._progress import OnResult, Progress
 from ._proto import pb, pb_grpc
-from .channel import Target, make_channel, target_string
+from ._replicas import host_of, replica_addresses
+from .channel import Target, make_channel, replica_channel, target_string
 from .errors import BatchError, FieldViolation, FroggerError, unreachable
 from .models import (GraspObject, Robot, object_request_from_mesh, object_request_from_primitive,
                      robot_request_from_files)
-from .results import RefineResults, StreamedGrasp, results_from_messages
+from .observations import ReconstructionLike, depth_source, point_cloud_source
+from .results import Picture, RefineResults, StreamedGrasp, results_from_messages
 from .streaming import RefineStream
 
 ModelRef = Union[str, Robot, GraspObject]
@@ -55,7 +58,8 @@ class ClientCore:
     cached robot descriptions, and the requests built from Python values."""
 
     def __init__(self, target: Target, token: Optional[str], timeout: Optional[float],
-                 timeout_per_candidate: float, max_attempts: int):
+                 timeout_per_candidate: float, max_attempts: int,
+                 root_certificates: Optional[bytes] = None, max_message_mb: int = 64):
         if max_attempts < 1:
             raise ValueError(f"max_attempts {max_attempts}: must be at least 1")
         if timeout is not None and not timeout > 0:
@@ -69,6 +73,10 @@ class ClientCore:
         self._robot_requests: Dict[str, "pb.RegisterRobotRequest"] = {}
         self._object_requests: Dict[str, "pb.RegisterObjectRequest"] = {}
         self._robots: Dict[str, Robot] = {}
+        self._root_certificates = root_certificates
+        self._max_message_mb = max_message_mb
+        # address -> (channel, stub) of each replica, for re-registration (see _replicas.py)
+        self._replicas: Dict[str, Tuple[object, object]] = {}
 
     def _attach(self, channel) -> None:
         """Uses ``channel`` (blocking or grpc.aio): the service stub and the health probe on it."""
@@ -103,6 +111,38 @@ class ClientCore:
         with self._lock:
             return self._robot_requests.get(robot_id), self._object_requests.get(object_id)
 
+    def _reregistrations(self, robot_id: str, object_id: str) -> List[Tuple[str, object]]:
+        """(RPC name, request) of each remembered registration among the two ids."""
+        robot_request, object_request = self._registrations(robot_id, object_id)
+        return [(name, request) for name, request in (("RegisterRobot", robot_request),
+                                                      ("RegisterObject", object_request))
+                if request is not None]
+
+    def _replica_stubs(self, api) -> Tuple[Optional[List[Tuple[str, object]]], List[object]]:
+        """(address, stub) of every replica the target resolves to now (None: the target cannot
+        be enumerated), each through its own pick_first channel, kept for later; and the
+        channels of replicas no longer resolved, for the caller to close."""
+        addresses = replica_addresses(self.target)
+        if addresses is None:
+            return None, []
+        server_name = host_of(self.target)
+        with self._lock:
+            stale = [self._replicas.pop(a)[0] for a in list(self._replicas) if a not in addresses]
+            for address in addresses:
+                if address not in self._replicas:
+                    channel = replica_channel(api, address, self._root_certificates,
+                                              self._max_message_mb, server_name)
+                    self._replicas[address] = (channel, pb_grpc.GraspServiceStub(channel))
+            return [(a, self._replicas[a][1]) for a in addresses], stale
+
+    def _replicas_registered(self, outcomes: List[Tuple[str, Optional[grpc.RpcError]]]) -> None:
+        """Raises the first failure when no replica took the registrations (all down)."""
+        failed = {address for address, error in outcomes if error is not None}
+        addresses = {address for address, _ in outcomes}
+        if addresses and failed == addresses:
+            error = next(error for _, error in outcomes if error is not None)
+            raise self._error(error)
+
     def _cached_robot(self, robot: ModelRef) -> Optional[Robot]:
         if isinstance(robot, Robot):
             return robot
@@ -129,6 +169,41 @@ class ClientCore:
         if where is not None:
             message.object_pose.CopyFrom(where)
         return message
+
+    def _render_request(self, robot, obj, grasp, object_pose, options, width, height, columns,
+                        squeezed) -> "pb.RenderRequest":
+        q = np.asarray(grasp, dtype=np.float64)
+        if q.ndim != 1 or q.size == 0:
+            raise ValueError(f"grasp: expected one configuration of shape (nq,), got shape "
+                             f"{q.shape}")
+        known = self._cached_robot(robot)
+        if known is not None and q.size != known.nq:
+            raise ValueError(f"grasp.q: expected {known.nq} values (robot '{known.id}'), got "
+                             f"{q.size}")
+        bad = ~np.isfinite(q) | (np.abs(q) > COORDINATE_BOUND)
+        if bad.any():
+            i = int(np.argmax(bad))
+            reason = "not finite" if not np.isfinite(q[i]) else f"outside ±{COORDINATE_BOUND:g}"
+            raise ValueError(f"grasp.q[{i}]: {q[i]!r} is {reason}")
+        request = self._template(pb.RenderRequest, robot, obj, object_pose, options)
+        request.grasp.q.values.extend(q.tolist())
+        for name, value in (("view_width", width), ("view_height", height), ("columns", columns)):
+            if value is not None:
+                if int(value) != value or not 0 <= value < 2 ** 32:
+                    raise ValueError(f"{name}: {value!r} is not a pixel count")
+                setattr(request, name, int(value))
+        request.squeezed = bool(squeezed)
+        return request
+
+    @staticmethod
+    def _point_cloud_request(points, normals, viewpoints, view_of_point,
+                             options) -> "pb.RegisterObjectRequest":
+        return pb.RegisterObjectRequest(point_cloud=point_cloud_source(
+            points, normals, viewpoints, view_of_point, options))
+
+    @staticmethod
+    def _depth_request(depth, K, X_WC, mask, crop, options) -> "pb.RegisterObjectRequest":
+        return pb.RegisterObjectRequest(depth=depth_source(depth, K, X_WC, mask, crop, options))
 
     def _evaluate_template(self, robot, obj, object_pose, options, simulation):
         template = self._template(pb.EvaluateRequest, robot, obj, object_pose, options)
@@ -214,7 +289,8 @@ class Client(ClientCore):
                  root_certificates: Optional[bytes] = None, timeout: Optional[float] = 60.0,
                  timeout_per_candidate: float = 5.0, max_message_mb: int = 64,
                  max_attempts: int = 8):
-        super().__init__(target, token, timeout, timeout_per_candidate, max_attempts)
+        super().__init__(target, token, timeout, timeout_per_candidate, max_attempts,
+                         root_certificates, max_message_mb)
         self._attach(make_channel(target, root_certificates=root_certificates, max_message_mb=max_message_mb))
 
     # -- connection ------------------------------------------------------------------------
@@ -244,6 +320,10 @@ class Client(ClientCore):
 
     def close(self) -> None:
         self._channel.close()
+        with self._lock:
+            replicas, self._replicas = list(self._replicas.values()), {}
+        for channel, _ in replicas:
+            channel.close()
 
     def __enter__(self) -> "Client":
         return self
@@ -289,6 +369,28 @@ class Client(ClientCore):
         return self._remember_object(request,
                                      self._unary(self._stub.RegisterObject, request, timeout))
 
+    def register_point_cloud(self, points, normals=None, *, viewpoints=None, view_of_point=None,
+                             options: ReconstructionLike = None, timeout=AUTO) -> GraspObject:
+        """Registers an observed object: ``points`` (N, 3) in the object frame (m), ``normals``
+        None (estimated by the server) or (N, 3) outward; ``viewpoints`` the camera position(s)
+        (3,) or (V, 3) (m), ``view_of_point`` None or (N,) indices into them; ``options`` a
+        ReconstructionOptions or a dict (grid_resolution, neighbours, outlier_std_ratio).
+        Shapes and finiteness are checked here (ValueError naming the field and the row); the
+        server reconstructs a closed surface, reported in ``message.report.point_cloud``."""
+        return self.register_object_request(self._point_cloud_request(
+            points, normals, viewpoints, view_of_point, options), timeout=timeout)
+
+    def register_depth(self, depth, K, X_WC, *, mask=None, crop=None,
+                       options: ReconstructionLike = None, timeout=AUTO) -> GraspObject:
+        """Registers an object seen in depth images: ``depth`` (H, W) in m (0, NaN, +inf: no
+        return) with its intrinsics ``K`` (3, 3) and camera pose ``X_WC`` (4 × 4, a pb.Pose or
+        (p, (w, x, y, z)); OpenCV camera axes), or several views as (V, H, W) / a list with as
+        many K and X_WC; the world frame W becomes the object frame. ``mask`` (H, W) nonzero =
+        use the pixel; ``crop`` (min (3,), max (3,)) a box in W. Checked here like
+        register_point_cloud (``views[v].depth[i]`` names a bad pixel)."""
+        return self.register_object_request(self._depth_request(
+            depth, K, X_WC, mask, crop, options), timeout=timeout)
+
     def robot(self, robot: ModelRef, *, timeout=AUTO) -> Robot:
         """Describes a cached robot (canonical coordinate order, limits, fingertips)."""
         robot_id = model_id(robot)
@@ -316,15 +418,62 @@ class Client(ClientCore):
     def _robot_info(self, robot: ModelRef) -> Robot:
         return self._cached_robot(robot) or self.robot(robot)
 
+    # -- pictures --------------------------------------------------------------------------
+
+    def render(self, robot: ModelRef, obj: ModelRef, grasp, *, object_pose: PoseLike = None,
+               options: OptionsLike = None, width: Optional[int] = None,
+               height: Optional[int] = None, columns: Optional[int] = None,
+               squeezed: bool = False, timeout=AUTO) -> Picture:
+        """A picture of one grasp (nq,) — e.g. ``results.q[i]`` — as ``frogger render`` draws
+        it: the scene from four viewpoints (``columns`` per row, default 2), ``width`` ×
+        ``height`` px each (16 to 1024; default 480 × 360), contact points and inward normals
+        marked; ``squeezed``: after the simulated squeeze. FroggerError UNIMPLEMENTED from a
+        server built without MuJoCo and OSMesa."""
+        request = self._render_request(robot, obj, grasp, object_pose, options, width, height,
+                                       columns, squeezed)
+        return Picture.from_message(self._with_models(self._stub.Render, request, timeout))
+
     def _reregister(self, robot_id: str, object_id: str) -> bool:
-        """Sends the registrations this client made for the two ids again (to whichever replica
-        the channel picks). False when it registered neither (e.g. built-ins): nothing to do."""
-        robot_request, object_request = self._registrations(robot_id, object_id)
-        if robot_request is not None:
-            self._unary(self._stub.RegisterRobot, robot_request)
-        if object_request is not None:
-            self._unary(self._stub.RegisterObject, object_request)
-        return robot_request is not None or object_request is not None
+        """Sends the registrations this client made for the two ids again, to EVERY replica the
+        target resolves to (each through its own channel, all at once; a replica that is down
+        is passed over), so that the one that answered NOT_FOUND has them whichever replica
+        the balanced channel picks next. Targets that cannot be enumerated (unix:, ...) get
+        them through the balanced channel. False when it registered neither (e.g. built-ins):
+        nothing to do. FroggerError when no replica took them."""
+        calls = self._reregistrations(robot_id, object_id)
+        if not calls:
+            return False
+        stubs, stale = self._replica_stubs(grpc)
+        for channel in stale:
+            channel.close()
+        if stubs is None:
+            for name, request in calls:
+                self._unary(getattr(self._stub, name), request)
+            return True
+        timeout = self._unary_timeout(AUTO)
+        futures = [(address, getattr(stub, name).future(request, timeout=timeout,
+                                                        metadata=self._metadata))
+                   for address, stub in stubs for name, request in calls]
+        outcomes = []
+        for address, future in futures:
+            try:
+                future.result()
+                outcomes.append((address, None))
+            except grpc.RpcError as error:
+                outcomes.append((address, error))
+        self._replicas_registered(outcomes)
+        return True
+
+    def _with_models(self, method, request, timeout=AUTO):
+        """A unary call; on NOT_FOUND for a model this client registered, registers it on
+        every replica again and calls once more."""
+        try:
+            return self._unary(method, request, timeout)
+        except FroggerError as error:
+            if (error.code != grpc.StatusCode.NOT_FOUND
+                    or not self._reregister(request.robot_id, request.object_id)):
+                raise
+        return self._unary(method, request, timeout)
 
     # -- batches ---------------------------------------------------------------------------
 
@@ -420,13 +569,9 @@ class Client(ClientCore):
                     except grpc.RpcError as rpc_error:
                         error = renumbered(self._error(rpc_error), span)
                         if plan.failed(span, error) == "reregister":
-                            # The channel picks the replica of each registration, so it may hit
-                            # one that has the model while the chunk goes on to hit the one that
-                            # lacks it (in lock step, with two replicas). Registering once more
-                            # after each NOT_FOUND breaks that rhythm.
-                            for _ in range(plan.failures[span]):
-                                if not self._reregister(template.robot_id, template.object_id):
-                                    raise error from None
+                            # On every replica: the channel sends the retry wherever it likes.
+                            if not self._reregister(template.robot_id, template.object_id):
+                                raise error from None
                             plan.retry(span)
                         continue
                     for index in store_chunk(results, span, response.results):

@@ -265,3 +265,30 @@ class StreamedGrasp:
                    feasible=result.feasible,
                    normalized_min_weight=result.normalized_min_weight,
                    epsilon=result.epsilon, solve_time=result.solve_time, message=result)
+
+
+@dataclass
+class Picture:
+    """A picture of one grasp from Client.render: PNG bytes (8-bit RGB), the whole image's
+    size (px), and the grasp as the server evaluated it (contacts, m·l*, feasibility). Shown
+    inline by Jupyter (``_repr_png_``); ``save(path)`` writes the file."""
+
+    png: bytes
+    width: int
+    height: int
+    grasp: StreamedGrasp
+
+    def save(self, path: str) -> None:
+        with open(path, "wb") as file:
+            file.write(self.png)
+
+    def _repr_png_(self) -> bytes:
+        return self.png
+
+    def __repr__(self) -> str:
+        return f"Picture({self.width}×{self.height} px, {len(self.png)} bytes PNG)"
+
+    @classmethod
+    def from_message(cls, response: "pb.RenderResponse") -> "Picture":
+        return cls(png=response.png, width=response.width, height=response.height,
+                   grasp=StreamedGrasp.from_result(0, response.grasp))

@@ -58,3 +58,28 @@ def rotation_vectors(rotations) -> np.ndarray:
         raise ValueError(f"rotations: expected a scipy Rotation or matrices of shape (3, 3) or "
                          f"(B, 3, 3), got shape {matrices.shape}")
     return np.stack([rotation_vector_from_matrix(R) for R in matrices])
+
+
+def quaternion_from_matrix(R) -> np.ndarray:
+    """The unit quaternion (w, x, y, z), w ≥ 0, of a rotation matrix R (3, 3) (Shepperd's
+    method: the largest of the four squared components is taken from the diagonal)."""
+    R = np.asarray(R, dtype=np.float64).reshape(3, 3)
+    trace = float(np.trace(R))
+    squares = np.array([1.0 + trace, 1.0 + 2.0 * R[0, 0] - trace, 1.0 + 2.0 * R[1, 1] - trace,
+                        1.0 + 2.0 * R[2, 2] - trace])  # 4 w², 4 x², 4 y², 4 z²
+    largest = int(np.argmax(squares))
+    s = 2.0 * np.sqrt(max(squares[largest], 0.0))  # 4 × that component
+    if largest == 0:
+        q = np.array([0.25 * s, (R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s,
+                      (R[1, 0] - R[0, 1]) / s])
+    elif largest == 1:
+        q = np.array([(R[2, 1] - R[1, 2]) / s, 0.25 * s, (R[0, 1] + R[1, 0]) / s,
+                      (R[0, 2] + R[2, 0]) / s])
+    elif largest == 2:
+        q = np.array([(R[0, 2] - R[2, 0]) / s, (R[0, 1] + R[1, 0]) / s, 0.25 * s,
+                      (R[1, 2] + R[2, 1]) / s])
+    else:
+        q = np.array([(R[1, 0] - R[0, 1]) / s, (R[0, 2] + R[2, 0]) / s, (R[1, 2] + R[2, 1]) / s,
+                      0.25 * s])
+    q /= np.linalg.norm(q)
+    return -q if q[0] < 0.0 else q

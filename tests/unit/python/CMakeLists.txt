@@ -55,6 +55,11 @@ if(TARGET frogger_sim)
 else()
   list(APPEND frogger_python_env "FROGGER_WITH_SIM=0")
 endif()
+if(TARGET frogger_sim_render)
+  list(APPEND frogger_python_env "FROGGER_WITH_RENDER=1")
+else()
+  list(APPEND frogger_python_env "FROGGER_WITH_RENDER=0")
+endif()
 
 # frogger_add_python_test(<name> <script> [LABELS ...] [FIXTURES ...])
 function(frogger_add_python_test name script)
@@ -76,6 +81,8 @@ frogger_add_python_test(python_client_fake_server test_client_fake_server.py)
 frogger_add_python_test(python_scale_out test_scale_out.py)
 frogger_add_python_test(python_client_adversarial test_client_adversarial.py)
 frogger_add_python_test(python_client_async test_client_async.py)
+frogger_add_python_test(python_client_observations test_client_observations.py)
+frogger_add_python_test(python_reregistration test_reregistration.py)
 
 # The Node.js check installs @grpc/grpc-js and @grpc/proto-loader from the lock file into the
 # build tree (npm ci; the npm cache makes later runs offline), as a fixture of its test.
