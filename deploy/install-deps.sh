@@ -11,7 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libqhull-dev libglpk-dev liborocos-kdl-dev libkdl-parser-dev
   libcli11-dev nlohmann-json3-dev libssl-dev liburdfdom-tools
-  libcpp-httplib-dev
+  libcpp-httplib-dev libminizip-dev
   clang-14 libclang-rt-14-dev
   libmujoco-dev libosmesa6-dev libegl-dev libpng-dev xvfb python3-matplotlib
   python3 python3-numpy python3-grpcio python3-protobuf

@@ -5,15 +5,21 @@ add_library(frogger_cli_support STATIC
   grasp_file.cpp
   grasp_setting.cpp
   npy_matrix.cpp
+  npz_archive.cpp
   object_spec.cpp
   percentiles.cpp
   robot_spec.cpp
+  terminal_progress.cpp
   trial_json.cpp
   worst_violation.cpp)
 target_include_directories(frogger_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# .npz candidates: Debian's libminizip-dev (zlib's minizip; no CMake package).
+find_path(FROGGER_MINIZIP_INCLUDE_DIR minizip/unzip.h REQUIRED)
+find_library(FROGGER_MINIZIP_LIBRARY minizip REQUIRED)
+target_include_directories(frogger_cli_support SYSTEM PRIVATE ${FROGGER_MINIZIP_INCLUDE_DIR})
 target_link_libraries(frogger_cli_support
   PUBLIC frogger_refine nlohmann_json::nlohmann_json
-  PRIVATE frogger_point_cloud_file frogger_warnings)
+  PRIVATE frogger_point_cloud_file frogger_warnings ${FROGGER_MINIZIP_LIBRARY})
 
 add_executable(frogger
   main.cpp

@@ -1,5 +1,6 @@
 #include "evaluate_command.hpp"
 
+#include <algorithm>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -19,6 +20,7 @@
 #ifdef FROGGER_REMOTE_MODE
 #include "remote_connection.hpp"
 #include "remote_models.hpp"
+#include "terminal_progress.hpp"
 #endif
 
 namespace frogger::cli {
@@ -92,7 +94,27 @@ std::vector<CheckedGrasp> evaluate_remotely(const EvaluateCommandOptions& o, con
     const std::vector<double> q = canonical_q(robot, grasp.q, grasp.R_ref);
     request.add_grasps()->mutable_q()->mutable_values()->Assign(q.begin(), q.end());
   }
-  const std::vector<v1::GraspResult> results = client.evaluate(request);
+  // On a terminal: chunks of 16 grasps one after another with a progress line (an evaluation
+  // does not depend on its batch, so the results are the same as from one request).
+  std::vector<v1::GraspResult> results;
+  TerminalProgress progress("evaluate", static_cast<std::size_t>(request.grasps_size()));
+  if (!progress.active()) {
+    results = client.evaluate(request);
+  } else {
+    constexpr int kChunk = 16;
+    std::size_t feasible = 0;
+    for (int start = 0; start < request.grasps_size(); start += kChunk) {
+      v1::EvaluateRequest chunk = request;
+      chunk.clear_grasps();
+      for (int i = start; i < std::min(start + kChunk, request.grasps_size()); ++i) *chunk.add_grasps() = request.grasps(i);
+      for (v1::GraspResult& r : client.evaluate(chunk)) {
+        r.set_candidate_index(static_cast<std::uint32_t>(results.size()));
+        if (r.feasible()) ++feasible;
+        results.push_back(std::move(r));
+      }
+      progress.update(results.size(), feasible);
+    }
+  }
   std::vector<CheckedGrasp> checked;
   for (std::size_t i = 0; i < results.size(); ++i) {
     const v1::GraspResult& r = results[i];

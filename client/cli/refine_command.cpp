@@ -315,7 +315,8 @@ void add_trial_command(CLI::App& app, int& exit_status, bool generate) {
   if (!generate) {
     command->add_option("--candidates", options->candidates_path,
                         "With --server: refine the candidates of this JSON file ({\"candidates\": [[q...]]}, "
-                        "canonical q) or .npy array (N, nq) of numpy.save instead of sampled ones")
+                        "canonical q), .npy array (N, nq) of numpy.save, or .npz of numpy.savez with the array "
+                        "'candidates' (or a single array) instead of sampled ones")
         ->check(CLI::ExistingFile);
   }
 #endif

@@ -19,6 +19,8 @@
 #include "common/error.hpp"
 #include "grasp_setting.hpp"
 #include "npy_matrix.hpp"
+#include "npz_archive.hpp"
+#include "terminal_progress.hpp"
 #include "object_spec.hpp"
 #include "percentiles.hpp"
 #include "refine/trial_loop.hpp"
@@ -45,15 +47,18 @@ void print_result_line(const v1::GraspResult& result, std::ostream& out) {
       << (result.first_violated().empty() ? std::string("-") : result.first_violated()) << "\n";
 }
 
-// {"candidates": [[q...], ...]} or a .npy array (N, nq) of float64/float32 (numpy.save): each q
-// in the canonical order with nq finite entries.
+// {"candidates": [[q...], ...]}, a .npy array (N, nq) of float64/float32 (numpy.save) or a .npz
+// archive (numpy.savez / savez_compressed) with the array "candidates" (or only one array): each
+// q in the canonical order with nq finite entries.
 std::vector<std::vector<double>> read_candidates(const std::string& path, int nq) {
   std::ifstream in(path, std::ios::binary);
   require(static_cast<bool>(in), "--candidates: cannot open '" + path + "'");
   std::stringstream text;
   text << in.rdbuf();
-  if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".npy") == 0) {
-    const Eigen::MatrixXd rows = parse_npy_matrix(text.str(), "--candidates: '" + path + "'");
+  const bool npz = path.size() >= 4 && path.compare(path.size() - 4, 4, ".npz") == 0;
+  if (npz || (path.size() >= 4 && path.compare(path.size() - 4, 4, ".npy") == 0)) {
+    const std::string source = "--candidates: '" + path + "'";
+    const Eigen::MatrixXd rows = npz ? npz_candidates(path, source) : parse_npy_matrix(text.str(), source);
     require(rows.cols() == nq, "--candidates: '" + path + "' has rows of " + std::to_string(rows.cols()) +
                                    " values, the robot has nq = " + std::to_string(nq));
     std::vector<std::vector<double>> candidates;
@@ -86,6 +91,38 @@ std::vector<std::vector<double>> read_candidates(const std::string& path, int nq
     candidates.push_back(std::move(q));
   }
   return candidates;
+}
+
+// One Refine RPC, or on a terminal the same candidates through RefineStream with a progress
+// line: a candidate's seed is its position in the request either way, so the results agree.
+std::vector<v1::GraspResult> refine_with_progress(Client& client, const v1::RefineRequest& request) {
+  TerminalProgress progress("refine", static_cast<std::size_t>(request.candidates_size()));
+  if (!progress.active()) return client.refine(request);
+  v1::RefineSetup setup;
+  setup.set_robot_id(request.robot_id());
+  setup.set_object_id(request.object_id());
+  *setup.mutable_object_pose() = request.object_pose();
+  *setup.mutable_options() = request.options();
+  std::vector<v1::GraspResult> results(static_cast<std::size_t>(request.candidates_size()));
+  std::size_t done = 0;
+  std::size_t feasible = 0;
+  const std::vector<v1::Candidate> candidates(request.candidates().begin(), request.candidates().end());
+  client.refine_stream(setup, candidates, 32, [&](const v1::RefineStreamResponse& answer) {
+    const std::size_t index = answer.candidate_index();
+    require(index < results.size(), "refine: the server answered candidate " + std::to_string(index) +
+                                        " of " + std::to_string(results.size()));
+    v1::GraspResult& result = results[index];
+    if (answer.has_result()) {
+      result = answer.result();
+    } else {
+      result.set_candidate_index(answer.candidate_index());
+      *result.mutable_error() = answer.error();
+    }
+    ++done;
+    if (result.feasible()) ++feasible;
+    progress.update(done, feasible);
+  });
+  return results;
 }
 
 void fill_options(const RemoteRefineOptions& o, bool on_table, v1::RefineOptions* options) {
@@ -180,7 +217,7 @@ int run_remote_refine(const RemoteRefineOptions& o) {
         const std::vector<double> q = canonical_q(*robot, guess.q, guess.base.q_WB.normalized().toRotationMatrix());
         request.add_candidates()->mutable_q()->mutable_values()->Assign(q.begin(), q.end());
       }
-      results = client.refine(request);
+      results = refine_with_progress(client, request);
       for (const v1::GraspResult& result : results) print_result_line(result, std::cout);
     }
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -1,6 +1,8 @@
 // parse_npy_matrix (client/cli/npy_matrix.hpp) on .npy bytes written here the way numpy.save
 // lays them out (magic, version, little-endian header length, a padded dict header, raw C-order
 // data), and on hostile variants of them: each is refused with its reason, never read past.
+// read_npz_matrices (npz_archive.hpp) on zip archives written here with minizip's writer, stored
+// and deflated as numpy.savez / savez_compressed make them, and on broken ones.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -11,6 +13,14 @@
 
 #include "common/error.hpp"
 #include "npy_matrix.hpp"
+#include "npz_archive.hpp"
+
+#include <minizip/zip.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <utility>
 
 namespace {
 
@@ -107,6 +117,88 @@ TEST(NpyMatrix, RefusesWhatItCannotReadWithTheReason) {
   std::string version9 = npy("{'descr': '<f8', 'fortran_order': False, 'shape': (2, 3), }", six);
   version9[6] = 9;
   EXPECT_THAT(refusal(version9), HasSubstr("version 9"));
+}
+
+// A zip archive of (entry name, bytes) at `path`; `method` Z_DEFLATED or 0 (stored).
+void write_zip(const std::string& path, const std::vector<std::pair<std::string, std::string>>& entries, int method) {
+  zipFile zip = zipOpen64(path.c_str(), APPEND_STATUS_CREATE);
+  ASSERT_NE(zip, nullptr);
+  for (const auto& [name, bytes] : entries) {
+    zip_fileinfo info{};
+    ASSERT_EQ(zipOpenNewFileInZip64(zip, name.c_str(), &info, nullptr, 0, nullptr, 0, nullptr, method,
+                                    method == 0 ? 0 : Z_DEFAULT_COMPRESSION, 0),
+              ZIP_OK);
+    ASSERT_EQ(zipWriteInFileInZip(zip, bytes.data(), static_cast<unsigned>(bytes.size())), ZIP_OK);
+    ASSERT_EQ(zipCloseFileInZip(zip), ZIP_OK);
+  }
+  ASSERT_EQ(zipClose(zip, nullptr), ZIP_OK);
+}
+
+std::string refusal_npz(const std::string& path) {
+  try {
+    frogger::cli::read_npz_matrices(path, "c.npz");
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "(accepted)";
+}
+
+TEST(NpzArchive, ReadsStoredAndDeflatedArchivesByName) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("frogger_npz_" + std::to_string(static_cast<long>(getpid())));
+  std::filesystem::create_directories(dir);
+  std::string six(6 * 8, '\0');
+  for (int i = 0; i < 6; ++i) {
+    const double value = 0.5 * i - 1.0;
+    std::memcpy(six.data() + 8 * i, &value, 8);
+  }
+  const std::string two_by_three = npy("{'descr': '<f8', 'fortran_order': False, 'shape': (2, 3), }", six);
+  const std::string row = npy("{'descr': '<f8', 'fortran_order': False, 'shape': (6,), }", six);
+  for (const int method : {0, Z_DEFLATED}) {
+    const std::string path = (dir / ("a" + std::to_string(method) + ".npz")).string();
+    write_zip(path, {{"candidates.npy", two_by_three}, {"other.npy", row}}, method);
+    const auto arrays = frogger::cli::read_npz_matrices(path, "c.npz");
+    ASSERT_EQ(arrays.size(), 2u);
+    const Eigen::MatrixXd& c = arrays.at("candidates");
+    ASSERT_EQ(c.rows(), 2);
+    ASSERT_EQ(c.cols(), 3);
+    EXPECT_EQ(c(1, 2), 1.5);  // value 5 of the C-order data
+    EXPECT_EQ(arrays.at("other").cols(), 6);
+    EXPECT_EQ(frogger::cli::npz_candidates(path, "c.npz"), c);
+  }
+  // One array under numpy's positional name is the candidates; two others are ambiguous.
+  const std::string single = (dir / "single.npz").string();
+  write_zip(single, {{"arr_0.npy", two_by_three}}, Z_DEFLATED);
+  EXPECT_EQ(frogger::cli::npz_candidates(single, "c.npz").rows(), 2);
+  const std::string two = (dir / "two.npz").string();
+  write_zip(two, {{"a.npy", row}, {"b.npy", row}}, 0);
+  try {
+    frogger::cli::npz_candidates(two, "c.npz");
+    ADD_FAILURE() << "accepted an archive without 'candidates'";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("no array 'candidates' (it holds a, b)"));
+  }
+  // Broken archives: not a zip, an entry that is not .npy, a bad array inside, no entries.
+  const std::string text = (dir / "text.npz").string();
+  std::ofstream(text) << "PK not a zip at all";
+  EXPECT_THAT(refusal_npz(text), HasSubstr("not a .npz (zip) archive"));
+  const std::string readme = (dir / "readme.npz").string();
+  write_zip(readme, {{"README.txt", "hello"}}, 0);
+  EXPECT_THAT(refusal_npz(readme), HasSubstr("entry 'README.txt' is not a .npy array"));
+  const std::string bad = (dir / "bad.npz").string();
+  write_zip(bad, {{"candidates.npy", "not an npy"}}, Z_DEFLATED);
+  EXPECT_THAT(refusal_npz(bad), HasSubstr("entry 'candidates.npy': not a .npy file (bad magic)"));
+  // A deflated entry whose bytes were damaged after writing fails its CRC or inflation.
+  const std::string damaged = (dir / "damaged.npz").string();
+  write_zip(damaged, {{"candidates.npy", two_by_three + std::string(4000, 'x')}}, Z_DEFLATED);
+  {
+    std::fstream file(damaged, std::ios::in | std::ios::out | std::ios::binary);
+    file.seekp(60);
+    file.write("\xff\xff\xff\xff", 4);
+  }
+  EXPECT_THAT(refusal_npz(damaged), ::testing::AnyOf(HasSubstr("damaged"), HasSubstr("bad magic"),
+                                                      HasSubstr("cannot be opened")));
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -224,6 +224,76 @@ class AdversarialTest(unittest.TestCase):
             self.assertEqual(done.returncode, 2, done.stdout + done.stderr)
             self.assertIn("has rows of 21 values, the robot has nq = 22", done.stderr)
 
+    def test_the_cli_reads_npz_candidates_and_shows_progress_only_on_a_terminal(self):
+        cli = os.environ.get("FROGGER_CLI")
+        if not cli:  # CMake sets it whenever the CLI is built
+            return
+        expected = self.client.refine(self.robot, "sphere", self.candidates[:3], options=FAST)
+        with tempfile.TemporaryDirectory() as folder:
+            out = os.path.join(folder, "out.json")
+
+            def refine(path, **streams):
+                return subprocess.run(
+                    [cli, "refine", "--server", self.server.address, "--robot", "allegro_rh",
+                     "--object", "sphere", "--candidates", path, "--max-evaluations", "30",
+                     "--seed", "5", "--json", out], text=True, timeout=90, **streams)
+
+            named = os.path.join(folder, "named.npz")
+            np.savez(named, candidates=self.candidates[:3], other=np.zeros(2))
+            positional = os.path.join(folder, "positional.npz")
+            np.savez_compressed(positional, self.candidates[:3])  # one array: arr_0, deflated
+            for path in (named, positional):
+                done = refine(path, capture_output=True)
+                self.assertEqual(done.returncode, 0, done.stdout + done.stderr)
+                self.assertNotIn("refine: ", done.stderr)  # not a terminal: no progress line
+                with open(out, encoding="utf-8") as file:
+                    records = json.load(file)["results"]
+                np.testing.assert_array_equal([r["q"] for r in records], expected.q)
+            ambiguous = os.path.join(folder, "ambiguous.npz")
+            np.savez(ambiguous, a=self.candidates[:1], b=self.candidates[:1])
+            done = refine(ambiguous, capture_output=True)
+            self.assertEqual(done.returncode, 2, done.stdout + done.stderr)
+            self.assertIn("no array 'candidates' (it holds a, b)", done.stderr)
+            with open(ambiguous, "wb") as file:
+                file.write(b"PK\x03\x04 not really a zip")
+            done = refine(ambiguous, capture_output=True)
+            self.assertEqual(done.returncode, 2, done.stdout + done.stderr)
+            self.assertIn("not a .npz (zip) archive", done.stderr)
+
+            # On a terminal (stderr a pseudo-terminal) refine and evaluate draw a progress line;
+            # the results are the same as without it.
+            import pty
+            for command in ("refine", "evaluate"):
+                master, slave = pty.openpty()
+                try:
+                    if command == "refine":
+                        done = refine(named, stdout=subprocess.PIPE, stderr=slave)
+                    else:
+                        done = subprocess.run([cli, "evaluate", out, "--server",
+                                               self.server.address], stdout=subprocess.PIPE,
+                                              stderr=slave, text=True, timeout=90)
+                    os.close(slave)
+                    slave = -1
+                    drawn = b""
+                    while True:
+                        try:
+                            chunk = os.read(master, 4096)
+                        except OSError:  # EIO: the terminal's other side is closed
+                            break
+                        if not chunk:
+                            break
+                        drawn += chunk
+                finally:
+                    if slave >= 0:
+                        os.close(slave)
+                    os.close(master)
+                self.assertEqual(done.returncode, 0, done.stdout)
+                self.assertIn(f"{command}: 3/3, ".encode(), drawn)
+                if command == "refine":
+                    with open(out, encoding="utf-8") as file:
+                        records = json.load(file)["results"]
+                    np.testing.assert_array_equal([r["q"] for r in records], expected.q)
+
 
 class ReadmeTest(unittest.TestCase):
     def test_the_readme_python_section_runs_in_the_venv(self):
