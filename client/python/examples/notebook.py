@@ -4,7 +4,8 @@
 #
 # Register a YCB mesh (with its convex pieces, for the physics check), refine a batch of
 # candidates from a sampler, keep the best grasps by m·l*, and look at them: a histogram of the
-# quality and a picture of the best grasp's contacts on the object. Plain Python with `# %%`
+# quality (plotted and printed), the best grasp's contacts on the object, and the server's
+# picture of it (Render, when the server can draw). Plain Python with `# %%`
 # cells (VS Code / Jupytext open it as a notebook); as a script:
 #
 #     venv/bin/python client/python/examples/notebook.py --target 127.0.0.1:50051 --out pictures/
@@ -85,6 +86,9 @@ ax.set_ylabel("candidates")
 ax.legend()
 fig.tight_layout()
 fig.savefig(os.path.join(args.out, "quality.png"))
+counts, edges = np.histogram(results.normalized_min_weight[finite], bins=8)
+for count, lower, upper in zip(counts, edges[:-1], edges[1:]):  # the same, as text
+    print(f"m·l* {lower:6.3f} .. {upper:6.3f} | {'#' * int(count)}")
 
 # %% The best grasp: contacts and inward normals on the object's bounding box
 fig = plt.figure(figsize=(4, 4))
@@ -99,6 +103,17 @@ corners = np.array([[x, y, z] for x in (obj.aabb_min[0], obj.aabb_max[0])
 ax.scatter(corners[:, 0], corners[:, 1], corners[:, 2], color="grey", s=4)
 ax.set_title(f"candidate {results.indices[row]}, m·l* {results.normalized_min_weight[row]:.2f}")
 fig.savefig(os.path.join(args.out, "best_grasp.png"))
+
+# %% The server's picture of the best grasp: hand, object and contacts from four viewpoints
+# (a server built with MuJoCo and OSMesa; in a notebook, a bare `picture` shows it inline)
+try:
+    picture = client.render(robot, obj, results.q[row], width=320, height=240)
+    picture.save(os.path.join(args.out, "best_render.png"))
+    print(f"rendered the best grasp: {picture.width}×{picture.height} px")
+except fc.FroggerError as error:
+    if error.code.name != "UNIMPLEMENTED":
+        raise
+    print(f"no picture from this server: {error.details}")
 print(f"wrote {args.out}/quality.png, best_grasp.png, grasps.json "
       f"(frogger render {args.out}/grasps.json --png best.png draws the hand)")
 client.close()

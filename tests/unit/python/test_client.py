@@ -87,6 +87,20 @@ class HelperTest(unittest.TestCase):
         np.testing.assert_allclose(matrix_from_rotation_vector(np.array([np.pi, 0.0, 0.0])),
                                    np.diag([1.0, -1.0, -1.0]), atol=1e-15)
 
+    def test_quaternion_from_matrix_against_the_axis_angle_formula(self):
+        from frogger_client.rotations import quaternion_from_matrix
+        rng = np.random.default_rng(3)
+        angles = np.r_[rng.uniform(0.0, np.pi, 300), 0.0, 1e-9, np.pi - 1e-9, np.pi]
+        for theta in angles:  # every branch of Shepperd's method, half turns included
+            axis = rng.normal(size=3)
+            axis /= np.linalg.norm(axis)
+            q = quaternion_from_matrix(matrix_from_rotation_vector(theta * axis))
+            expected = np.r_[np.cos(theta / 2), np.sin(theta / 2) * axis]  # Hamilton (w, x, y, z)
+            if q @ expected < 0:  # q and -q are one rotation; w >= 0 leaves only w = 0 open
+                self.assertLess(abs(q[0]), 1e-12, f"theta {theta}: w < 0 or the wrong rotation")
+                expected = -expected
+            np.testing.assert_allclose(q, expected, atol=1e-12, err_msg=f"theta {theta}")
+
     def test_stand_in_sampler_faces_the_object(self):
         nominal = np.linspace(0.0, 1.0, 22)
         noiseless = dict(object_radius=0.05, standoff=0.02, joint_noise=0.0,
@@ -420,8 +434,14 @@ class RefineTest(unittest.TestCase):
                  "--out", folder], capture_output=True, text=True, timeout=120, env=os.environ)
             self.assertEqual(completed.returncode, 0, completed.stderr)
             self.assertRegex(completed.stdout, r"feasible \d+/4")
+            self.assertRegex(completed.stdout, r"m·l\* .* \| ")  # the printed histogram
             for name in ("quality.png", "best_grasp.png", "grasps.json"):
                 self.assertTrue(os.path.isfile(os.path.join(folder, name)), name)
+            # The server's picture where the build can draw, else the reason.
+            rendered = os.path.isfile(os.path.join(folder, "best_render.png"))
+            self.assertEqual(rendered, os.environ.get("FROGGER_WITH_RENDER") == "1")
+            if not rendered:
+                self.assertIn("no picture from this server", completed.stdout)
 
 
 if __name__ == "__main__":
