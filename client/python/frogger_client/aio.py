@@ -16,6 +16,7 @@ from typing import AsyncIterator, Dict, List, Optional, Sequence, Tuple
 
 import grpc
 import grpc.aio
+import numpy as np
 
 from . import _health
 from ._batching import AUTO, ChunkPlan, Span, store_chunk
@@ -281,61 +282,115 @@ class AsyncClient(ClientCore):
         """See Client.refine_stream: an async generator of StreamedGrasp. ``candidates`` may be
         an iterable or an async iterable of rows / batches, consumed lazily with at most
         ``in_flight`` candidates unanswered. An exception of the producer or of on_result ends
-        the stream and propagates."""
+        the stream and propagates. The producer is read by a task of its own, at most two rows
+        ahead of what was sent. A setup answered NOT_FOUND before any answer (a replica without
+        the model) is retried once after registering the models on every replica, with the rows
+        already sent sent again first (indices stay the producer's order)."""
         if in_flight < 1:
             raise ValueError(f"in_flight {in_flight}: must be at least 1")
         info = await self._robot_info(robot)
         setup = self._template(pb.RefineSetup, robot, obj, object_pose, options)
-        window = asyncio.Semaphore(in_flight)
         producer_error: List[BaseException] = []
-        counts = {"sent": 0}
+        counts = {"sent": 0, "produced": 0, "generation": 0}
+        # The caller's candidates are read by their own task (never cancelled with a call) into a
+        # queue of one row, so that a call restarted after NOT_FOUND goes on where the first one
+        # stopped. A request generator takes rows under `pulling`; one of a call that has ended
+        # hands a row it took back (to `returned`) instead of sending it, so rows keep their
+        # order: a candidate's index is its position in the caller's stream.
+        rows: "asyncio.Queue" = asyncio.Queue(maxsize=1)
+        returned: List[object] = []
+        pulling = asyncio.Lock()
+        state = {"window": asyncio.Semaphore(in_flight), "call": None}
+        taken: List[np.ndarray] = []  # rows sent on the current call, replayed on a restart
 
-        async def source():
-            if hasattr(candidates, "__aiter__"):
-                async for item in candidates:
-                    yield item
-            else:
-                for item in candidates:
-                    yield item
-
-        async def requests():
-            yield pb.RefineStreamRequest(setup=setup)
+        async def produce():
             try:
-                async for item in source():
-                    for row in batch_rows(item, info.nq, counts["sent"]):
-                        await window.acquire()
-                        counts["sent"] += 1
-                        yield pb.RefineStreamRequest(
-                            candidate=pb.Candidate(q=pb.JointVector(values=row.tolist())))
+                async def items():
+                    if hasattr(candidates, "__aiter__"):
+                        async for item in candidates:
+                            yield item
+                    else:
+                        for item in candidates:
+                            yield item
+
+                async for item in items():
+                    for row in batch_rows(item, info.nq, counts["produced"]):
+                        counts["produced"] += 1
+                        await rows.put(row)
+            except asyncio.CancelledError:
+                raise
             except BaseException as error:  # the caller's producer failed: end the call
                 producer_error.append(error)
-                call.cancel()
+                if state["call"] is not None:
+                    state["call"].cancel()
+            await rows.put(_END)
 
+        async def requests(generation: int, replay: List[np.ndarray]):
+            yield pb.RefineStreamRequest(setup=setup)
+            for row in replay:  # their window slots are still held (no answer came)
+                yield pb.RefineStreamRequest(
+                    candidate=pb.Candidate(q=pb.JointVector(values=row.tolist())))
+            window = state["window"]
+            while True:
+                await window.acquire()
+                async with pulling:
+                    row = returned.pop() if returned else await rows.get()
+                    if generation != counts["generation"]:
+                        returned.append(row)  # this call has ended: the next one sends it
+                        return
+                    if row is _END:
+                        returned.append(row)  # a restarted call ends there too
+                        return
+                    taken.append(row)
+                    counts["sent"] += 1
+                yield pb.RefineStreamRequest(
+                    candidate=pb.Candidate(q=pb.JointVector(values=row.tolist())))
+
+        producer = asyncio.ensure_future(produce())
         call_timeout = None if timeout is None else self._deadline(timeout).for_rpc(0)
-        call = self._stub.RefineStream(requests(), timeout=call_timeout, metadata=self._metadata)
         received = 0
         with Progress(on_result, progress, total, "refine_stream") as report:
             try:
-                async for response in call:
-                    received += 1
-                    window.release()
-                    if response.HasField("error"):
-                        grasp = StreamedGrasp(index=response.candidate_index, error=FroggerError(
-                            status_code_from_number(response.error.code),
-                            f"candidates[{response.candidate_index}]: {response.error.message}"))
-                    else:
-                        grasp = StreamedGrasp.from_result(response.candidate_index,
-                                                          response.result)
-                    report(grasp)
-                    yield grasp
-            except (grpc.RpcError, asyncio.CancelledError) as rpc_error:
-                if producer_error:
-                    raise producer_error[0] from None
-                if isinstance(rpc_error, asyncio.CancelledError):
-                    raise
-                raise self._error(rpc_error) from None
+                while True:
+                    call = self._stub.RefineStream(
+                        requests(counts["generation"], list(taken)), timeout=call_timeout,
+                        metadata=self._metadata)
+                    state["call"] = call
+                    try:
+                        async for response in call:
+                            received += 1
+                            state["window"].release()
+                            if response.HasField("error"):
+                                grasp = StreamedGrasp(
+                                    index=response.candidate_index, error=FroggerError(
+                                        status_code_from_number(response.error.code),
+                                        f"candidates[{response.candidate_index}]: "
+                                        f"{response.error.message}"))
+                            else:
+                                grasp = StreamedGrasp.from_result(response.candidate_index,
+                                                                  response.result)
+                            report(grasp)
+                            yield grasp
+                        break
+                    except (grpc.RpcError, asyncio.CancelledError) as rpc_error:
+                        if producer_error:
+                            raise producer_error[0] from None
+                        if isinstance(rpc_error, asyncio.CancelledError):
+                            raise
+                        error = self._error(rpc_error)
+                        # A replica without the model refuses the setup before any answer:
+                        # register the models on every replica, then send the same rows again.
+                        if (error.code == grpc.StatusCode.NOT_FOUND and received == 0
+                                and counts["generation"] == 0
+                                and await self._reregister(setup.robot_id, setup.object_id)):
+                            counts["generation"] += 1
+                            state["window"] = asyncio.Semaphore(max(0, in_flight - len(taken)))
+                            continue
+                        raise error from None
+                    finally:
+                        call.cancel()
             finally:
-                call.cancel()
+                producer.cancel()
         if producer_error:
             raise producer_error[0]
         if received != counts["sent"]:

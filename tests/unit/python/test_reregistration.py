@@ -2,7 +2,8 @@
 where nothing listens, behind one round-robin channel. A model registered through the channel
 reaches one replica; when another answers NOT_FOUND, the client registers it again on EVERY
 replica (each through its own channel, passing over the dead one), so that with sequential
-one-candidate calls every replica ends up serving the model — blocking and asyncio clients."""
+one-candidate calls every replica ends up serving the model — blocking and asyncio clients,
+batches and asyncio streams (restarted with the same rows after re-registering)."""
 
 import asyncio
 import sys
@@ -84,6 +85,32 @@ class ReregistrationTest(unittest.TestCase):
         for address, b, a in zip(self.target, before, after):
             self.assertGreater(a, b, f"replica {address} never served: {before} -> {after}")
         self.check_every_replica_has(sphere.id)
+
+    def test_async_streams_restart_after_registering_on_every_replica(self):
+        before = self.served()
+
+        async def run():
+            async with fc.AsyncClient(self.target, timeout=60.0) as client:
+                await client.wait_for_ready(timeout=20.0)
+                for _ in range(9):
+                    await client.list_models()
+                robot = await client.robot("allegro_rh")
+                capsule = await client.register_primitive("capsule", radius=0.02, length=0.05)
+                rows = np.tile(robot.nominal_q, (2, 1))
+                rows[1, 0] += 0.01
+                for i in range(CALLS):
+                    answers = [g async for g in client.refine_stream(
+                        robot, capsule, iter(rows), in_flight=1, options=FAST)]
+                    # Both candidates answered once, by their position in the stream.
+                    self.assertEqual(sorted(g.index for g in answers), [0, 1], f"stream {i}")
+                    self.assertTrue(all(g.error is None for g in answers), f"stream {i}")
+                return capsule
+
+        capsule = asyncio.run(run())
+        after = self.served()
+        for address, b, a in zip(self.target, before, after):
+            self.assertGreater(a, b, f"replica {address} never served: {before} -> {after}")
+        self.check_every_replica_has(capsule.id)
 
     def test_no_live_replica_raises_the_registration_failure(self):
         dead_only = [f"127.0.0.1:{free_port()}", f"127.0.0.1:{free_port()}"]
