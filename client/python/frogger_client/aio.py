@@ -16,6 +16,7 @@ from typing import AsyncIterator, Dict, List, Optional, Sequence, Tuple
 
 import grpc
 import grpc.aio
+import numpy as np
 
 from . import _health
 from ._batching import AUTO, ChunkPlan, Span, store_chunk
@@ -27,7 +28,8 @@ from .client import DEFAULT_CHUNK_SIZE, ClientCore, ModelRef, renumbered
 from .errors import BatchError, FroggerError, status_code_from_number
 from .models import (GraspObject, Robot, object_request_from_mesh, object_request_from_primitive,
                      robot_request_from_files)
-from .results import RefineResults, StreamedGrasp
+from .observations import ReconstructionLike
+from .results import Picture, RefineResults, StreamedGrasp
 
 _END = object()
 
@@ -39,11 +41,16 @@ class AsyncClient(ClientCore):
                  root_certificates: Optional[bytes] = None, timeout: Optional[float] = 60.0,
                  timeout_per_candidate: float = 5.0, max_message_mb: int = 64,
                  max_attempts: int = 8):
-        super().__init__(target, token, timeout, timeout_per_candidate, max_attempts)
+        super().__init__(target, token, timeout, timeout_per_candidate, max_attempts,
+                         root_certificates, max_message_mb)
         self._attach(make_aio_channel(target, root_certificates=root_certificates, max_message_mb=max_message_mb))
 
     async def close(self) -> None:
         await self._channel.close()
+        with self._lock:
+            replicas, self._replicas = list(self._replicas.values()), {}
+        for channel, _ in replicas:
+            await channel.close()
 
     async def __aenter__(self) -> "AsyncClient":
         return self
@@ -103,6 +110,29 @@ class AsyncClient(ClientCore):
         return self._remember_object(request, await self._unary(self._stub.RegisterObject,
                                                                 request, timeout))
 
+    async def register_point_cloud(self, points, normals=None, *, viewpoints=None,
+                                   view_of_point=None, options: ReconstructionLike = None,
+                                   timeout=AUTO) -> GraspObject:
+        """See Client.register_point_cloud."""
+        return await self.register_object_request(self._point_cloud_request(
+            points, normals, viewpoints, view_of_point, options), timeout=timeout)
+
+    async def register_depth(self, depth, K, X_WC, *, mask=None, crop=None,
+                             options: ReconstructionLike = None, timeout=AUTO) -> GraspObject:
+        """See Client.register_depth."""
+        return await self.register_object_request(self._depth_request(
+            depth, K, X_WC, mask, crop, options), timeout=timeout)
+
+    async def render(self, robot: ModelRef, obj: ModelRef, grasp, *,
+                     object_pose: PoseLike = None, options: OptionsLike = None,
+                     width: Optional[int] = None, height: Optional[int] = None,
+                     columns: Optional[int] = None, squeezed: bool = False,
+                     timeout=AUTO) -> Picture:
+        """See Client.render."""
+        request = self._render_request(robot, obj, grasp, object_pose, options, width, height,
+                                       columns, squeezed)
+        return Picture.from_message(await self._with_models(self._stub.Render, request, timeout))
+
     async def robot(self, robot: ModelRef, *, timeout=AUTO) -> Robot:
         robot_id = robot if isinstance(robot, str) else robot.id
         try:
@@ -129,12 +159,40 @@ class AsyncClient(ClientCore):
         return self._cached_robot(robot) or await self.robot(robot)
 
     async def _reregister(self, robot_id: str, object_id: str) -> bool:
-        robot_request, object_request = self._registrations(robot_id, object_id)
-        if robot_request is not None:
-            await self._unary(self._stub.RegisterRobot, robot_request)
-        if object_request is not None:
-            await self._unary(self._stub.RegisterObject, object_request)
-        return robot_request is not None or object_request is not None
+        """See Client._reregister: on every replica at once, each through its own channel."""
+        calls = self._reregistrations(robot_id, object_id)
+        if not calls:
+            return False
+        stubs, stale = self._replica_stubs(grpc.aio)
+        for channel in stale:
+            await channel.close()
+        if stubs is None:
+            for name, request in calls:
+                await self._unary(getattr(self._stub, name), request)
+            return True
+        timeout = self._unary_timeout(AUTO)
+
+        async def register(address, stub):
+            try:
+                for name, request in calls:
+                    await getattr(stub, name)(request, timeout=timeout, metadata=self._metadata)
+            except grpc.RpcError as error:
+                return address, error
+            return address, None
+
+        self._replicas_registered(list(await asyncio.gather(
+            *(register(address, stub) for address, stub in stubs))))
+        return True
+
+    async def _with_models(self, method, request, timeout=AUTO):
+        """See Client._with_models."""
+        try:
+            return await self._unary(method, request, timeout)
+        except FroggerError as error:
+            if (error.code != grpc.StatusCode.NOT_FOUND
+                    or not await self._reregister(request.robot_id, request.object_id)):
+                raise
+        return await self._unary(method, request, timeout)
 
     # -- batches ---------------------------------------------------------------------------
 
@@ -200,10 +258,9 @@ class AsyncClient(ClientCore):
                         except grpc.RpcError as rpc_error:
                             error = renumbered(self._error(rpc_error), span)
                             if plan.failed(span, error) == "reregister":
-                                for _ in range(plan.failures[span]):
-                                    if not await self._reregister(template.robot_id,
-                                                                  template.object_id):
-                                        raise error from None
+                                if not await self._reregister(template.robot_id,
+                                                              template.object_id):
+                                    raise error from None
                                 plan.retry(span)
                             continue
                         for index in store_chunk(results, span, response.results):
@@ -225,61 +282,115 @@ class AsyncClient(ClientCore):
         """See Client.refine_stream: an async generator of StreamedGrasp. ``candidates`` may be
         an iterable or an async iterable of rows / batches, consumed lazily with at most
         ``in_flight`` candidates unanswered. An exception of the producer or of on_result ends
-        the stream and propagates."""
+        the stream and propagates. The producer is read by a task of its own, at most two rows
+        ahead of what was sent. A setup answered NOT_FOUND before any answer (a replica without
+        the model) is retried once after registering the models on every replica, with the rows
+        already sent sent again first (indices stay the producer's order)."""
         if in_flight < 1:
             raise ValueError(f"in_flight {in_flight}: must be at least 1")
         info = await self._robot_info(robot)
         setup = self._template(pb.RefineSetup, robot, obj, object_pose, options)
-        window = asyncio.Semaphore(in_flight)
         producer_error: List[BaseException] = []
-        counts = {"sent": 0}
+        counts = {"sent": 0, "produced": 0, "generation": 0}
+        # The caller's candidates are read by their own task (never cancelled with a call) into a
+        # queue of one row, so that a call restarted after NOT_FOUND goes on where the first one
+        # stopped. A request generator takes rows under `pulling`; one of a call that has ended
+        # hands a row it took back (to `returned`) instead of sending it, so rows keep their
+        # order: a candidate's index is its position in the caller's stream.
+        rows: "asyncio.Queue" = asyncio.Queue(maxsize=1)
+        returned: List[object] = []
+        pulling = asyncio.Lock()
+        state = {"window": asyncio.Semaphore(in_flight), "call": None}
+        taken: List[np.ndarray] = []  # rows sent on the current call, replayed on a restart
 
-        async def source():
-            if hasattr(candidates, "__aiter__"):
-                async for item in candidates:
-                    yield item
-            else:
-                for item in candidates:
-                    yield item
-
-        async def requests():
-            yield pb.RefineStreamRequest(setup=setup)
+        async def produce():
             try:
-                async for item in source():
-                    for row in batch_rows(item, info.nq, counts["sent"]):
-                        await window.acquire()
-                        counts["sent"] += 1
-                        yield pb.RefineStreamRequest(
-                            candidate=pb.Candidate(q=pb.JointVector(values=row.tolist())))
+                async def items():
+                    if hasattr(candidates, "__aiter__"):
+                        async for item in candidates:
+                            yield item
+                    else:
+                        for item in candidates:
+                            yield item
+
+                async for item in items():
+                    for row in batch_rows(item, info.nq, counts["produced"]):
+                        counts["produced"] += 1
+                        await rows.put(row)
+            except asyncio.CancelledError:
+                raise
             except BaseException as error:  # the caller's producer failed: end the call
                 producer_error.append(error)
-                call.cancel()
+                if state["call"] is not None:
+                    state["call"].cancel()
+            await rows.put(_END)
 
+        async def requests(generation: int, replay: List[np.ndarray]):
+            yield pb.RefineStreamRequest(setup=setup)
+            for row in replay:  # their window slots are still held (no answer came)
+                yield pb.RefineStreamRequest(
+                    candidate=pb.Candidate(q=pb.JointVector(values=row.tolist())))
+            window = state["window"]
+            while True:
+                await window.acquire()
+                async with pulling:
+                    row = returned.pop() if returned else await rows.get()
+                    if generation != counts["generation"]:
+                        returned.append(row)  # this call has ended: the next one sends it
+                        return
+                    if row is _END:
+                        returned.append(row)  # a restarted call ends there too
+                        return
+                    taken.append(row)
+                    counts["sent"] += 1
+                yield pb.RefineStreamRequest(
+                    candidate=pb.Candidate(q=pb.JointVector(values=row.tolist())))
+
+        producer = asyncio.ensure_future(produce())
         call_timeout = None if timeout is None else self._deadline(timeout).for_rpc(0)
-        call = self._stub.RefineStream(requests(), timeout=call_timeout, metadata=self._metadata)
         received = 0
         with Progress(on_result, progress, total, "refine_stream") as report:
             try:
-                async for response in call:
-                    received += 1
-                    window.release()
-                    if response.HasField("error"):
-                        grasp = StreamedGrasp(index=response.candidate_index, error=FroggerError(
-                            status_code_from_number(response.error.code),
-                            f"candidates[{response.candidate_index}]: {response.error.message}"))
-                    else:
-                        grasp = StreamedGrasp.from_result(response.candidate_index,
-                                                          response.result)
-                    report(grasp)
-                    yield grasp
-            except (grpc.RpcError, asyncio.CancelledError) as rpc_error:
-                if producer_error:
-                    raise producer_error[0] from None
-                if isinstance(rpc_error, asyncio.CancelledError):
-                    raise
-                raise self._error(rpc_error) from None
+                while True:
+                    call = self._stub.RefineStream(
+                        requests(counts["generation"], list(taken)), timeout=call_timeout,
+                        metadata=self._metadata)
+                    state["call"] = call
+                    try:
+                        async for response in call:
+                            received += 1
+                            state["window"].release()
+                            if response.HasField("error"):
+                                grasp = StreamedGrasp(
+                                    index=response.candidate_index, error=FroggerError(
+                                        status_code_from_number(response.error.code),
+                                        f"candidates[{response.candidate_index}]: "
+                                        f"{response.error.message}"))
+                            else:
+                                grasp = StreamedGrasp.from_result(response.candidate_index,
+                                                                  response.result)
+                            report(grasp)
+                            yield grasp
+                        break
+                    except (grpc.RpcError, asyncio.CancelledError) as rpc_error:
+                        if producer_error:
+                            raise producer_error[0] from None
+                        if isinstance(rpc_error, asyncio.CancelledError):
+                            raise
+                        error = self._error(rpc_error)
+                        # A replica without the model refuses the setup before any answer:
+                        # register the models on every replica, then send the same rows again.
+                        if (error.code == grpc.StatusCode.NOT_FOUND and received == 0
+                                and counts["generation"] == 0
+                                and await self._reregister(setup.robot_id, setup.object_id)):
+                            counts["generation"] += 1
+                            state["window"] = asyncio.Semaphore(max(0, in_flight - len(taken)))
+                            continue
+                        raise error from None
+                    finally:
+                        call.cancel()
             finally:
-                call.cancel()
+                producer.cancel()
         if producer_error:
             raise producer_error[0]
         if received != counts["sent"]:
