@@ -118,6 +118,12 @@ void GraspController::hold_current_pose(const mjData& data) {
   X_PO_ref_ = scene_.palm_pose(data).inverse() * scene_.object_pose(data);
 }
 
+Eigen::Matrix<double, 6, 1> GraspController::wrench_residual() const {
+  Eigen::Matrix<double, 6, 1> r = -w_des_;
+  if (last_qp_ != &no_solve_) r.noalias() += G_ * last_qp_->f;
+  return r;
+}
+
 void GraspController::control(mjData& data, const Eigen::Vector3d& g_W, bool hand_gravity, double ramp) {
   ramp = std::clamp(ramp, 0.0, 1.0);
   const int object = scene_.object_body();

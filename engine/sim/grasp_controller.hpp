@@ -75,6 +75,10 @@ class GraspController {
   const GraspForceQpResult& last_qp() const { return *last_qp_; }
   /// w_des of the last control() (world frame, force; torque about the centre of mass), ramped.
   const Eigen::VectorXd& desired_wrench() const { return w_des_; }
+  /// G f* − w_des of the last control(): the part of the desired wrench the contact forces
+  /// could not produce within the friction pyramids, f_min and the torque limits (world frame;
+  /// force in N, torque about the centre of mass in N m). Allocates nothing.
+  Eigen::Matrix<double, 6, 1> wrench_residual() const;
 
  private:
   const SimScene& scene_;

@@ -31,6 +31,22 @@ double rotation_angle(const Eigen::Matrix3d& R) {
   return Eigen::AngleAxisd(R).angle();
 }
 
+// Deepest hand–object penetration among data's current contacts (m, ≥ 0).
+double deepest_hand_object_penetration(const SimScene& scene, const mjData& data) {
+  const mjModel& model = scene.model();
+  double deepest = 0.0;
+  for (int k = 0; k < data.ncon; ++k) {
+    const mjContact& contact = data.contact[k];
+    const int b1 = model.geom_bodyid[contact.geom1];
+    const int b2 = model.geom_bodyid[contact.geom2];
+    const int object = scene.object_body();
+    if ((b1 == object && scene.is_robot_body(b2)) || (b2 == object && scene.is_robot_body(b1))) {
+      deepest = std::max(deepest, -contact.dist);
+    }
+  }
+  return deepest;
+}
+
 // One simulated episode on its own mjData. Gravity acts through external forces at centres of
 // mass, so the shared model is never modified: on the object always; on the hand links the
 // fingers move only under the grasp controller (which compensates it, as the paper's does);
@@ -166,21 +182,35 @@ class Episode {
   }
 
   // Deepest hand–object penetration among MuJoCo's current contacts (m, ≥ 0).
-  double penetration() const {
-    double deepest = 0.0;
-    for (int k = 0; k < data_->ncon; ++k) {
-      const mjContact& contact = data_->contact[k];
-      const int b1 = model_.geom_bodyid[contact.geom1];
-      const int b2 = model_.geom_bodyid[contact.geom2];
-      const int object = scene_.object_body();
-      if ((b1 == object && scene_.is_robot_body(b2)) || (b2 == object && scene_.is_robot_body(b1))) {
-        deepest = std::max(deepest, -contact.dist);
-      }
-    }
-    return deepest;
-  }
+  double penetration() const { return deepest_hand_object_penetration(scene_, *data_); }
 
   bool unstable() const { return unstable_; }
+
+  // Diagnostics of the controller's last step (zeros under the servo squeeze).
+  void record_controller(ShakyPickupResult& result) const {
+    if (!controller_) return;
+    const Eigen::Matrix<double, 6, 1> r = controller_->wrench_residual();
+    result.max_force_residual_n = std::max(result.max_force_residual_n, r.head<3>().norm());
+    result.max_torque_residual_n_m = std::max(result.max_torque_residual_n_m, r.tail<3>().norm());
+    result.max_torque_excess_n_m = std::max(result.max_torque_excess_n_m, controller_->last_qp().torque_excess);
+  }
+
+  // Robot bodies other than the fingertips' distal links touching the object.
+  int other_links_in_contact() const {
+    const RobotModel& robot = *scene_.spec().robot;
+    std::vector<int> touching;
+    for (int k = 0; k < data_->ncon; ++k) {
+      const int b1 = model_.geom_bodyid[data_->contact[k].geom1];
+      const int b2 = model_.geom_bodyid[data_->contact[k].geom2];
+      const int object = scene_.object_body();
+      const int other = b1 == object ? b2 : (b2 == object ? b1 : -1);
+      if (other < 0 || !scene_.is_robot_body(other)) continue;
+      bool tip = false;
+      for (const Fingertip& t : robot.fingertips()) tip = tip || scene_.robot_bodies()[static_cast<size_t>(t.link)] == other;
+      if (!tip && std::find(touching.begin(), touching.end(), other) == touching.end()) touching.push_back(other);
+    }
+    return static_cast<int>(touching.size());
+  }
 
   int fingertips_in_contact() const {
     const RobotModel& robot = *scene_.spec().robot;
@@ -227,18 +257,28 @@ class Episode {
 };
 
 ShakyPickupResult shaky_pickup(const SimScene& scene, const SimulationStop& should_stop, int& fingertips_in_contact,
-                               double& squeeze_drift, double& penetration, double& simulated_time) {
+                               int& other_links_in_contact, double& squeeze_drift, double& initial_penetration,
+                               double& penetration, double& simulated_time) {
   const SimOptions& o = scene.spec().options;
   Episode episode(scene, should_stop);
   const Eigen::Vector3d p_start = episode.object_position();
+  {
+    // The contacts at q* before any step, on separate data (the episode's stays untouched).
+    MjDataPtr at_start = scene.make_data();
+    mj_forward(&scene.model(), at_start.get());
+    initial_penetration = deepest_hand_object_penetration(scene, *at_start);
+  }
   episode.squeeze_and_settle();
   ShakyPickupResult result;
+  result.min_fingertips_in_contact = static_cast<int>(scene.spec().robot->fingertips().size());
   fingertips_in_contact = episode.fingertips_in_contact();
+  other_links_in_contact = episode.other_links_in_contact();
   penetration = episode.penetration();
   squeeze_drift = (episode.object_position() - p_start).norm();
   if (episode.unstable()) {
     result.failed_phase = "unstable";
     result.failure_time_s = episode.time();
+    result.min_fingertips_in_contact = fingertips_in_contact;
     simulated_time = episode.time();
     return result;
   }
@@ -257,6 +297,8 @@ ShakyPickupResult shaky_pickup(const SimScene& scene, const SimulationStop& shou
     const double rotation = rotation_angle(X_PO_ref.linear().transpose() * X_PO.linear());
     result.max_translation_m = std::max(result.max_translation_m, translation);
     result.max_rotation_rad = std::max(result.max_rotation_rad, rotation);
+    result.min_fingertips_in_contact = std::min(result.min_fingertips_in_contact, episode.fingertips_in_contact());
+    episode.record_controller(result);
     if (translation > o.max_translation_m || rotation > o.max_rotation_rad) {
       failed = true;
       result.failed_phase = phase;
@@ -372,8 +414,8 @@ GraspSimulationResult simulate_grasp(const SimScene& scene, const SimulationStop
   GraspSimulationResult result;
   result.warnings = scene.spec().object_geometry.warnings;
   double time = 0.0;
-  result.shaky_pickup = shaky_pickup(scene, should_stop, result.fingertips_in_contact, result.squeeze_drift_m,
-                                     result.penetration_m, time);
+  result.shaky_pickup = shaky_pickup(scene, should_stop, result.fingertips_in_contact, result.other_links_in_contact,
+                                     result.squeeze_drift_m, result.initial_penetration_m, result.penetration_m, time);
   result.simulated_time_s = time;
   if (o.run_gravity_test) {
     for (int axis = 0; axis < 3; ++axis) {

@@ -33,6 +33,15 @@ struct ShakyPickupResult {
   /// MuJoCo diverged.
   std::string failed_phase;
   double failure_time_s = 0.0;  ///< simulated time of the failure (s)
+  // Diagnostics from the gravity ramp to the end (or the failure); they change nothing.
+  /// Fewest fingertips touching the object at any step (MuJoCo contacts).
+  int min_fingertips_in_contact = 0;
+  /// Grasp controller only (0 under the servo squeeze): the largest ‖force part‖ (N) and
+  /// ‖torque part‖ (N m) of G f* − w_des, the desired wrench the QP could not produce, and the
+  /// largest torque-limit excess s of its QP (N m).
+  double max_force_residual_n = 0.0;
+  double max_torque_residual_n_m = 0.0;
+  double max_torque_excess_n_m = 0.0;
 };
 
 struct GravityEpisodeResult {
@@ -48,6 +57,11 @@ struct GraspSimulationResult {
   bool gravity_success = false;  ///< all six episodes succeeded
   /// Fingertips touching the object after the squeeze (shaky-pickup episode).
   int fingertips_in_contact = 0;
+  /// Deepest hand–object penetration in MuJoCo at the refined configuration itself, before
+  /// anything moves (m, ≥ 0): what the contacts push apart at the start of the closing.
+  double initial_penetration_m = 0.0;
+  /// Hand links other than the fingertips' touching the object after squeeze and settle.
+  int other_links_in_contact = 0;
   /// Object translation during squeeze and settle (a grasp that pushes the object away).
   double squeeze_drift_m = 0.0;
   /// Deepest hand–object penetration in MuJoCo after squeeze and settle (m, ≥ 0): the largest

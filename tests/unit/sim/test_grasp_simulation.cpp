@@ -81,6 +81,16 @@ TEST(GraspSimulation, RefinedSphereGraspHolds) {
   // Pressed at f_min, not pushed in: BODex's bar is 1 mm.
   EXPECT_GT(r.penetration_m, 0.0);
   EXPECT_LT(r.penetration_m, 1e-3);
+  // Diagnostics: at q* the tip spheres sink into the sphere by at most d_pen + the check's
+  // collision tolerance; no other link touches it; every fingertip stays on through the pickup
+  // and the torque limits never bind for a 40 g ball.
+  const RefineOptions refine_defaults;
+  EXPECT_GT(r.initial_penetration_m, 0.0);
+  EXPECT_LT(r.initial_penetration_m, refine_defaults.fingertip_penetration + refine_defaults.tolerances.collision);
+  EXPECT_EQ(r.other_links_in_contact, 0);
+  EXPECT_EQ(r.shaky_pickup.min_fingertips_in_contact, 4);
+  EXPECT_LT(r.shaky_pickup.max_torque_excess_n_m, 1e-9);
+  EXPECT_GT(r.shaky_pickup.max_force_residual_n, 0.0);
   // Shaky pickup: close 0.3 + settle 0.3, then the paper's protocol: gravity 0.2 + rest 0.3,
   // lift 2.0 (shaken from 0.25 s to its end), hold 1.0; six gravity episodes of 1.6 s.
   EXPECT_NEAR(r.simulated_time_s, 4.1 + 6 * 1.6, 0.05);
@@ -131,6 +141,9 @@ TEST(GraspSimulation, FingersOffTheObjectFail) {
     const GraspSimulationResult r = simulate_grasp(scene);
     EXPECT_EQ(r.fingertips_in_contact, 0);
     EXPECT_EQ(r.penetration_m, 0.0);
+    EXPECT_EQ(r.initial_penetration_m, 0.0);
+    EXPECT_EQ(r.other_links_in_contact, 0);
+    EXPECT_EQ(r.shaky_pickup.min_fingertips_in_contact, 0);
     EXPECT_FALSE(r.shaky_pickup.success);
     // Falls as soon as gravity acts: past 7.5 cm before the lift begins.
     EXPECT_TRUE(r.shaky_pickup.failed_phase == "gravity" || r.shaky_pickup.failed_phase == "rest")
