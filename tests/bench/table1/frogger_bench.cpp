@@ -4,11 +4,13 @@
 //
 //   frogger-bench --robot allegro_rh --objects builtin --trials 20 --methods frogger,wu
 //                 --seed 0 --time-limit 60 --threads 1 --json table1.json [--simulate] [--render DIR]
-//                 [--edge-margin R]
+//                 [--edge-margin R] [--fingertip-penetration D] [--squeeze-time S] [--object-table-contact]
 //
 // --simulate adds the pick-success columns (MuJoCo shaky pickup and six-gravity test of every
 // converged trial's grasp); --render DIR writes DIR/<object>_<method>.png of the grasp with
-// the highest m·l* per object and method. Both need a build with MuJoCo.
+// the highest m·l* per object and method. Both need a build with MuJoCo. Each converged
+// trial's record carries its contacts' edge-margin values at r = 4 mm ("edge_margin_4mm") and,
+// simulated, the simulation's diagnostics; classify_failures.py sorts the drops by cause.
 //
 // One object's or one trial's failure does not end the run: a mesh in the --objects directory
 // that does not load, a scene that cannot be built, a trial whose refinement throws, a grasp
@@ -43,6 +45,7 @@
 #include "bench_objects.hpp"
 #include "common/error.hpp"
 #include "grasp_setting.hpp"
+#include "refine/edge_margin.hpp"
 #include "refine/trial_loop.hpp"
 #include "robot_spec.hpp"
 #include "table1_statistics.hpp"
@@ -80,6 +83,11 @@ struct BenchOptions {
   std::uint64_t sim_seed = 0;
   std::string pickup_controller = "grasp_controller";  // SimOptions::pickup_controller
   std::string render_dir;
+  double fingertip_penetration = RefineOptions{}.fingertip_penetration;  // d_pen (m)
+#ifdef FROGGER_WITH_SIM
+  double squeeze_time_s = SimOptions{}.squeeze_time_s;
+  bool object_table_contact = SimOptions{}.object_table_contact;
+#endif
 };
 
 // The reason of the exception in flight (inside a catch block).
@@ -327,6 +335,8 @@ int run_bench(const BenchOptions& o) {
   // The QP plans with the refinement's μ; the simulator's surfaces keep the paper's scene μ.
   sim_options.controller_friction_coefficient = o.friction_coefficient;
   sim_options.pickup_controller = parse_pickup_controller(o.pickup_controller, "--pickup-controller");
+  sim_options.squeeze_time_s = o.squeeze_time_s;
+  sim_options.object_table_contact = o.object_table_contact;
 #endif
   RefineOptions base_options;
   base_options.friction_coefficient = o.friction_coefficient;
@@ -335,6 +345,7 @@ int run_bench(const BenchOptions& o) {
   base_options.trial_time_limit_s = o.time_limit_s;
   base_options.max_solves_per_trial = o.max_solves;
   base_options.edge_margin = o.edge_margin;
+  base_options.fingertip_penetration = o.fingertip_penetration;
   base_options.ftol_rel = o.ftol_rel;
   base_options.torque_reference = parse_torque_reference(o.torque_reference, "--torque-reference");
   // The same seed for every (object, method): both methods start from the same guesses.
@@ -413,6 +424,20 @@ int run_bench(const BenchOptions& o) {
         if (!t.error.empty()) record["error"] = t.error;
         if (!t.simulation.is_null()) record["simulation"] = t.simulation;
         if (!t.pick.error.empty()) record["simulation_error"] = t.pick.error;
+        if (t.trial.feasible) {
+          // Diagnostic: each contact's edge-margin value at r = 4 mm (> 0: within 4 mm of a
+          // convex edge, rim or tip, or on a part thinner than 8 mm).
+          const GraspEvaluation& e = t.trial.result.evaluation;
+          nlohmann::json margins = nlohmann::json::array();
+          SdfQueryOptions sdf_options;
+          sdf_options.hessian = HessianMethod::kNone;
+          SdfResult sdf;
+          for (Eigen::Index c = 0; c < e.contact_points_O.cols(); ++c) {
+            object.model->query(e.contact_points_O.col(c), sdf_options, sdf);
+            margins.push_back(edge_margin_value(*object.model, e.contact_points_O.col(c), edge_ball_normal(sdf), 0.004));
+          }
+          record["edge_margin_4mm"] = margins;
+        }
         return record;
       };
       std::vector<BenchTrial> trials =
@@ -581,6 +606,18 @@ int main(int argc, char** argv) {
   app.add_option("--pickup-controller", options.pickup_controller,
                  "How the simulated hand holds the object: grasp_controller (the paper's) or servo_squeeze")
       ->capture_default_str();
+  app.add_option("--fingertip-penetration", options.fingertip_penetration,
+                 "d_pen: how deep (m) a fingertip's own geometry may sink into the object")
+      ->check(CLI::Range(0.0, 0.01))
+      ->capture_default_str();
+#ifdef FROGGER_WITH_SIM
+  app.add_option("--squeeze-time", options.squeeze_time_s,
+                 "Closing: the grasp controller's force ramp / the servo squeeze lasts this long (s)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_flag("--object-table-contact", options.object_table_contact,
+               "The object collides with the table in the simulation (off: as the paper's scene)");
+#endif
   app.add_option("--render", options.render_dir, "Write DIR/<object>_<method>.png of the best grasp per object");
   try {
     app.parse(argc, argv);
