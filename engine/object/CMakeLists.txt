@@ -24,6 +24,7 @@ add_library(frogger_object STATIC
   primitive.cpp
   primitive_mesh.cpp
   sealed_io_system.cpp
+  sign_grid.cpp
   triangle_bvh.cpp
   winding_number.cpp
 )

@@ -40,8 +40,9 @@ double angle_between(const Vector3d& u, const Vector3d& v) {
 
 }  // namespace
 
-MeshDistanceField::MeshDistanceField(TriangleMesh mesh, bool watertight)
+MeshDistanceField::MeshDistanceField(TriangleMesh mesh, bool watertight, bool sign_grid)
     : mesh_(std::move(mesh)), watertight_(watertight), bvh_(mesh_), winding_(bvh_) {
+  if (!watertight_ && sign_grid) sign_grid_ = std::make_unique<const SignGrid>(bvh_, winding_);
   const std::size_t face_count = mesh_.faces.size();
   face_normals_.resize(face_count);
   vertex_normals_.assign(mesh_.vertices.size(), Vector3d::Zero());
@@ -125,8 +126,11 @@ MeshDistanceField::Closest MeshDistanceField::find_closest(const Vector3d& p) co
     // Angle-weighted pseudonormals give the exact sign for closed meshes (Baerentzen-Aanaes).
     closest.sign = (p - closest.hit.closest.point).dot(closest.feature_normal) < 0.0 ? -1.0 : 1.0;
   } else {
-    // Either orientation of a holed surface counts: |w| near 1 is inside.
-    closest.sign = std::abs(winding_.evaluate(p)) >= 0.5 ? -1.0 : 1.0;
+    // Either orientation of a holed surface counts: |w| near 1 is inside. The grid answers
+    // where it is sure (far enough from the surface), the winding number elsewhere.
+    const int grid_sign = sign_grid_ ? sign_grid_->sign(p) : 0;
+    closest.sign = grid_sign != 0 ? static_cast<double>(grid_sign)
+                                  : (std::abs(winding_.evaluate(p)) >= 0.5 ? -1.0 : 1.0);
   }
   return closest;
 }
@@ -237,7 +241,7 @@ void MeshDistanceField::paper_hessian(const Vector3d& p, std::mt19937_64& rng,
 std::size_t MeshDistanceField::memory_bytes() const {
   return sizeof(*this) + mesh_.vertices.capacity() * sizeof(Vector3d) +
          mesh_.faces.capacity() * sizeof(Eigen::Vector3i) + bvh_.memory_bytes() +
-         winding_.memory_bytes() + face_normals_.capacity() * sizeof(Vector3d) +
+         winding_.memory_bytes() + (sign_grid_ ? sign_grid_->memory_bytes() : 0) + face_normals_.capacity() * sizeof(Vector3d) +
          edge_normals_.capacity() * sizeof(std::array<Vector3d, 3>) +
          vertex_normals_.capacity() * sizeof(Vector3d);
 }

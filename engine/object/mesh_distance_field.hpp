@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "object/sdf_query.hpp"
+#include "object/sign_grid.hpp"
 #include "object/triangle_bvh.hpp"
 #include "object/triangle_mesh.hpp"
 #include "object/winding_number.hpp"
@@ -18,8 +19,9 @@ namespace frogger {
 class MeshDistanceField {
  public:
   /// Builds the field over a cleaned, outward-oriented mesh (see clean_mesh). With `watertight`
-  /// false the sign comes from the winding number (|w| >= 1/2 is inside).
-  MeshDistanceField(TriangleMesh mesh, bool watertight);
+  /// false the sign comes from the winding number (|w| >= 1/2 is inside), looked up in a
+  /// SignGrid built here where the grid decides it (`sign_grid` false: always evaluated).
+  MeshDistanceField(TriangleMesh mesh, bool watertight, bool sign_grid = true);
 
   MeshDistanceField(const MeshDistanceField&) = delete;
   MeshDistanceField& operator=(const MeshDistanceField&) = delete;
@@ -42,6 +44,8 @@ class MeshDistanceField {
   /// Winding number at p_OQ (hierarchical approximation).
   double winding_number(const Eigen::Vector3d& p_OQ) const { return winding_.evaluate(p_OQ); }
   const WindingNumberField& winding_field() const { return winding_; }
+  /// The precomputed sign of a mesh with holes; nullptr for watertight meshes or when disabled.
+  const SignGrid* sign_grid() const { return sign_grid_.get(); }
   std::size_t memory_bytes() const;
 
  private:
@@ -60,6 +64,7 @@ class MeshDistanceField {
   bool watertight_;
   TriangleBvh bvh_;
   WindingNumberField winding_;
+  std::unique_ptr<const SignGrid> sign_grid_;
   std::vector<Eigen::Vector3d> face_normals_;
   std::vector<std::array<Eigen::Vector3d, 3>> edge_normals_;  // per face, edge k = (k, k+1)
   std::vector<Eigen::Vector3d> vertex_normals_;

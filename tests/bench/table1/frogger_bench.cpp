@@ -368,8 +368,14 @@ int run_bench(const BenchOptions& o) {
       std::cerr << "  " << object.name << ": mesh, " << report.triangle_count << " triangles, "
                 << (report.watertight ? "watertight (pseudonormal sign)"
                                       : std::to_string(report.boundary_edges) +
-                                            " boundary edges (winding-number sign)")
-                << "\n";
+                                            " boundary edges (winding-number sign)");
+      if (const SignGrid* grid = object.model->mesh_field()->sign_grid()) {
+        std::cerr << "; sign grid " << grid->cells().x() << "x" << grid->cells().y() << "x" << grid->cells().z()
+                  << " cells of " << 1e3 * grid->cell_size() << " mm, " << 100.0 * grid->decided_fraction()
+                  << " % decided, " << grid->memory_bytes() / 1024 << " KiB, built in "
+                  << 1e3 * grid->build_seconds() << " ms";
+      }
+      std::cerr << "\n";
     }
 #ifdef FROGGER_WITH_SIM
     const bool need_geometry = o.simulate || !o.render_dir.empty();

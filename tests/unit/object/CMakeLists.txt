@@ -31,3 +31,6 @@ frogger_add_test(object_point_cloud_test SOURCES point_cloud_test.cpp test_helpe
   LIBS frogger_object LABELS unit)
 frogger_add_test(object_depth_image_test SOURCES depth_image_test.cpp
   LIBS frogger_object LABELS unit)
+# The precomputed sign of meshes with holes vs the winding number (issue 14).
+frogger_add_test(object_sign_grid_test SOURCES sign_grid_test.cpp test_helpers.cpp
+  LIBS frogger_object LABELS unit)
