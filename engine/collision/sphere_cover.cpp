@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "common/error.hpp"
+#include "object/distance_lower_bound.hpp"
 
 namespace frogger {
 namespace {
@@ -256,8 +257,15 @@ SphereCoverHit query_sphere_cover(const SphereCover& cover, const Eigen::Isometr
         pending.parent_value - (center_O - pending.parent_center_O).norm() - node.radius >= cutoff) {
       continue;
     }
-    object.query(center_O, options, sdf);
     ++hit.sdf_queries;
+    // Proven s(c) >= cutoff + r (with a margin far above the rounding of the test below): the
+    // full query would skip this node too, so skipping it here changes nothing.
+    if (cutoff < std::numeric_limits<double>::infinity() &&
+        distance_proven_at_least(object, center_O,
+                                 cutoff + node.radius + 1e-12 * (std::abs(cutoff) + node.radius))) {
+      continue;
+    }
+    object.query(center_O, options, sdf);
     const double bound = sdf.distance - node.radius;
     if (bound >= cutoff) continue;
     if (node.is_leaf() || bound >= coarse_above) {

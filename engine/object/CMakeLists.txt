@@ -2,6 +2,7 @@
 # and Hessian), mass properties, bounding boxes and the generated builtin test objects.
 add_library(frogger_object STATIC
   builtin_objects.cpp
+  distance_lower_bound.cpp
   depth_image.cpp
   marching_tetrahedra.cpp
   closest_point_triangle.cpp

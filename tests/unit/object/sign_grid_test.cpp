@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "common/error.hpp"
+#include "object/distance_lower_bound.hpp"
 #include "object/mesh_cleaning.hpp"
 #include "object/mesh_distance_field.hpp"
 #include "object/object_model.hpp"
@@ -182,6 +183,45 @@ TEST(SignGrid, BadSettingsAreRefusedByName) {
   s = {};
   s.padding_fraction = std::numeric_limits<double>::quiet_NaN();
   refused(s, "padding_fraction");
+}
+
+// distance_proven_at_least against brute force: whenever it answers true, every triangle is at
+// least `bound` away and the field's signed distance is at least the bound; it answers true
+// for most far outside points (it is not vacuous) and false for primitives and watertight meshes.
+TEST(DistanceProvenAtLeast, NeverClaimsMoreThanTheBruteForceDistance) {
+  const auto holed = ObjectModel::from_mesh(holed_sphere(0.035, 0.02), "holed sphere");
+  ASSERT_NE(holed->mesh_field()->sign_grid(), nullptr);
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int proven = 0;
+  int far_outside = 0;
+  for (int i = 0; i < 1500; ++i) {
+    const Vector3d q = test::random_point(rng, Vector3d::Constant(0.045));
+    const double bound = 0.02 * unit(rng);
+    const double brute = test::brute_force_distance(holed->mesh(), q);
+    const bool claim = distance_proven_at_least(*holed, q, bound);
+    if (claim) {
+      ++proven;
+      EXPECT_GE(brute, bound) << q.transpose();
+      EXPECT_GE(holed->signed_distance(q), bound * (1.0 - 1e-12)) << q.transpose();
+    }
+    if (brute > bound + 0.004 && holed->signed_distance(q) > 0.0) {
+      ++far_outside;
+      // Outside the grid's box nothing is decided; inside it a surface-free cell is.
+      if (holed->mesh_field()->sign_grid()->sign(q) == 1) {
+        EXPECT_TRUE(claim) << q.transpose();
+      }
+    }
+  }
+  EXPECT_GT(proven, 100);
+  EXPECT_GT(far_outside, 100);
+  EXPECT_FALSE(distance_proven_at_least(*holed, Vector3d(0.2, 0, 0), 0.01));  // outside the grid
+  EXPECT_FALSE(distance_proven_at_least(*holed, Vector3d::Zero(), 0.01));     // inside
+  EXPECT_FALSE(distance_proven_at_least(*holed, Vector3d(0.06, 0, 0), 0.0));  // no positive bound
+  const auto primitive = ObjectModel::from_primitive(Primitive::sphere(0.03));
+  EXPECT_FALSE(distance_proven_at_least(*primitive, Vector3d(0.1, 0, 0), 0.01));
+  const auto watertight = ObjectModel::from_mesh(tessellate(Primitive::sphere(0.03), 0.005), "sphere");
+  EXPECT_FALSE(distance_proven_at_least(*watertight, Vector3d(0.05, 0, 0), 0.01));
 }
 
 TEST(SignGrid, RawYcbScanAgreesWithItsWindingNumber) {
