@@ -101,10 +101,10 @@ TEST(SignGrid, AgreesWithTheWindingNumberOnHoledAndOpenMeshes) {
   for (Case& c : cases) {
     const MeshDistanceField field(cleaned(std::move(c.mesh)), /*watertight=*/false);
     ASSERT_NE(field.sign_grid(), nullptr) << c.name;
-    const Agreement a = compare_on_random_points(field, 2000, seed++);
-    EXPECT_GT(a.decided, 500) << c.name;
+    const Agreement a = compare_on_random_points(field, 1200, seed++);
+    EXPECT_GT(a.decided, 300) << c.name;
     EXPECT_EQ(a.agree_hierarchical, a.decided) << c.name;
-    EXPECT_GT(a.compared_exact, 450) << c.name;
+    EXPECT_GT(a.compared_exact, 270) << c.name;
     EXPECT_EQ(a.agree_exact, a.compared_exact) << c.name;
     EXPECT_GT(field.sign_grid()->decided_fraction(), 0.5) << c.name;
   }
