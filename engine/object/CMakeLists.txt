@@ -2,6 +2,7 @@
 # and Hessian), mass properties, bounding boxes and the generated builtin test objects.
 add_library(frogger_object STATIC
   builtin_objects.cpp
+  distance_lower_bound.cpp
   depth_image.cpp
   marching_tetrahedra.cpp
   closest_point_triangle.cpp
@@ -24,6 +25,7 @@ add_library(frogger_object STATIC
   primitive.cpp
   primitive_mesh.cpp
   sealed_io_system.cpp
+  sign_grid.cpp
   triangle_bvh.cpp
   winding_number.cpp
 )
