@@ -38,11 +38,17 @@ double angle_between(const Vector3d& u, const Vector3d& v) {
   return std::atan2(u.cross(v).norm(), u.dot(v));
 }
 
+// Below this many triangles the hierarchical winding number is a few cluster evaluations per
+// query, cheaper than building the grid (0.4-0.7 s on a YCB raw scan) ever pays back.
+constexpr std::size_t kMinTrianglesForSignGrid = 1000;
+
 }  // namespace
 
-MeshDistanceField::MeshDistanceField(TriangleMesh mesh, bool watertight, bool sign_grid)
+MeshDistanceField::MeshDistanceField(TriangleMesh mesh, bool watertight, SignGridUse sign_grid)
     : mesh_(std::move(mesh)), watertight_(watertight), bvh_(mesh_), winding_(bvh_) {
-  if (!watertight_ && sign_grid) sign_grid_ = std::make_unique<const SignGrid>(bvh_, winding_);
+  const bool build_grid = sign_grid == SignGridUse::kAlways ||
+                          (sign_grid == SignGridUse::kLargeMeshes && mesh_.faces.size() >= kMinTrianglesForSignGrid);
+  if (!watertight_ && build_grid) sign_grid_ = std::make_unique<const SignGrid>(bvh_, winding_);
   const std::size_t face_count = mesh_.faces.size();
   face_normals_.resize(face_count);
   vertex_normals_.assign(mesh_.vertices.size(), Vector3d::Zero());

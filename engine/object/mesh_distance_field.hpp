@@ -20,8 +20,10 @@ class MeshDistanceField {
  public:
   /// Builds the field over a cleaned, outward-oriented mesh (see clean_mesh). With `watertight`
   /// false the sign comes from the winding number (|w| >= 1/2 is inside), looked up in a
-  /// SignGrid built here where the grid decides it (`sign_grid` false: always evaluated).
-  MeshDistanceField(TriangleMesh mesh, bool watertight, bool sign_grid = true);
+  /// Whether a mesh with holes gets a SignGrid: on meshes of at least 1000 triangles (below,
+  /// the winding number is cheaper than building the grid), always, or never (always evaluated).
+  enum class SignGridUse { kLargeMeshes, kAlways, kNever };
+  MeshDistanceField(TriangleMesh mesh, bool watertight, SignGridUse sign_grid = SignGridUse::kLargeMeshes);
 
   MeshDistanceField(const MeshDistanceField&) = delete;
   MeshDistanceField& operator=(const MeshDistanceField&) = delete;

@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
       std::cerr << path << ": watertight (pseudonormal sign), no sign grid to measure\n";
       return 2;
     }
-    const frogger::MeshDistanceField no_grid(field.mesh(), false, false);
+    const frogger::MeshDistanceField no_grid(field.mesh(), false, frogger::MeshDistanceField::SignGridUse::kNever);
     const frogger::WindingNumberField& winding = field.winding_field();
 
     std::vector<frogger::SignGrid> grids;

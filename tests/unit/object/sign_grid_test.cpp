@@ -99,7 +99,7 @@ TEST(SignGrid, AgreesWithTheWindingNumberOnHoledAndOpenMeshes) {
   cases.push_back({"cup", make_cup_mesh(0.04, 0.1, 0.004, 0.006, 0.004)});
   std::uint64_t seed = 1;
   for (Case& c : cases) {
-    const MeshDistanceField field(cleaned(std::move(c.mesh)), /*watertight=*/false);
+    const MeshDistanceField field(cleaned(std::move(c.mesh)), /*watertight=*/false, MeshDistanceField::SignGridUse::kAlways);
     ASSERT_NE(field.sign_grid(), nullptr) << c.name;
     const Agreement a = compare_on_random_points(field, 1200, seed++);
     EXPECT_GT(a.decided, 300) << c.name;
@@ -112,8 +112,8 @@ TEST(SignGrid, AgreesWithTheWindingNumberOnHoledAndOpenMeshes) {
 
 TEST(SignGrid, SignedDistanceIsBitIdenticalWithAndWithoutTheGrid) {
   const TriangleMesh mesh = cleaned(holed_sphere(0.035, 0.02));
-  const MeshDistanceField with_grid(mesh, false, true);
-  const MeshDistanceField without(mesh, false, false);
+  const MeshDistanceField with_grid(mesh, false, MeshDistanceField::SignGridUse::kAlways);
+  const MeshDistanceField without(mesh, false, MeshDistanceField::SignGridUse::kNever);
   ASSERT_NE(with_grid.sign_grid(), nullptr);
   EXPECT_EQ(without.sign_grid(), nullptr);
   EXPECT_GT(with_grid.memory_bytes(), without.memory_bytes());
