@@ -504,6 +504,7 @@ void fill_object_info(const CachedObject& object, v1::ObjectInfo* info) {
     out->set_distance_median(cloud->distance_median);
     out->set_distance_p95(cloud->distance_p95);
     out->set_reconstruction_seconds(cloud->reconstruction_seconds);
+    out->set_noise_estimate(cloud->noise_estimate);
   }
 }
 

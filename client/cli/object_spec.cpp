@@ -195,7 +195,8 @@ std::string describe_reconstruction(const ObjectModel& model) {
   out.precision(3);
   out << "reconstruction: " << report->points_used << " of " << report->input_points << " points used ("
       << report->outliers_removed << " outliers), " << report->samples << " samples, grid cell "
-      << report->grid_cell * 1e3 << " mm, " << (model.report().watertight ? "watertight" : "NOT watertight")
+      << report->grid_cell * 1e3 << " mm, noise estimate " << report->noise_estimate * 1e3 << " mm, "
+      << (model.report().watertight ? "watertight" : "NOT watertight")
       << ", distance to the points median " << report->distance_median * 1e3 << " mm, p95 "
       << report->distance_p95 * 1e3 << " mm, " << report->reconstruction_seconds << " s\n";
   for (const std::string& warning : model.report().warnings) out << "warning: " << warning << "\n";

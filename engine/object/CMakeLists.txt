@@ -21,6 +21,7 @@ add_library(frogger_object STATIC
   point_outliers.cpp
   point_voxel_downsample.cpp
   point_winding_number.cpp
+  surface_projection.cpp
   primitive.cpp
   primitive_mesh.cpp
   sealed_io_system.cpp

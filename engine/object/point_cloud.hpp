@@ -51,6 +51,10 @@ struct PointCloudReport {
   bool normals_estimated = false;  ///< false: the given normals were used
   double point_spacing = 0.0;      ///< median distance of a sample to its nearest neighbour [m]
   double grid_cell = 0.0;          ///< cell size of the reconstruction grid [m]
+  /// Noise of the samples across the surface before denoising [m]: the median RMS distance of
+  /// a sample and its neighbours to their least-squares plane (about 0.7 sigma for Gaussian
+  /// noise of sigma per axis on clouds as dense as the grid; curvature adds ~r^2 / 8R).
+  double noise_estimate = 0.0;
   /// |signed distance| of the reconstruction at the used points (at most 20,000 of them,
   /// evenly strided) [m]: median and 95th percentile.
   double distance_median = 0.0;

@@ -18,6 +18,7 @@
 #include "object/point_outliers.hpp"
 #include "object/point_voxel_downsample.hpp"
 #include "object/point_winding_number.hpp"
+#include "object/surface_projection.hpp"
 
 namespace frogger {
 
@@ -28,7 +29,11 @@ namespace {
 constexpr double kMaxCoordinate = 1.0e4;  // m, as for meshes
 constexpr double kMinExtent = 1.0e-3;     // m
 constexpr double kMaxExtent = 10.0;       // m
-constexpr int kCoarse = 8;  // fine cells per coarse cell of the evaluation grid (a power of 2)
+constexpr int kCoarse = 8;
+// Reweighting bandwidths of the denoising and of the final projection, in multiples of the
+// estimated noise (of the raw samples, of the denoised ones).
+constexpr double kDenoiseBandwidth = 2.0;
+constexpr double kProjectionBandwidth = 3.0;  // fine cells per coarse cell of the evaluation grid (a power of 2)
 
 std::string millimetres(double metres) {
   std::ostringstream out;
@@ -300,11 +305,19 @@ TriangleMesh reconstruct_point_cloud(const PointCloud& cloud, const PointCloudOp
                        " points were removed as outliers");
   }
 
-  // 3. Denoising: each sample onto its neighbourhood's plane (then the tree over the moved
-  // samples; the neighbour lists are kept, the moves being a fraction of a spacing).
+  // 3. Noise estimate and denoising.
+  // Denoising: each sample onto its neighbourhood's plane, the plane refitted with weights that
+  // fade over twice the estimated noise (a crease's other face does not pull the sample in).
+  // Then the tree and the neighbour lists over the moved samples: neighbours found in 3-D
+  // among noisy points lie in a slab, and patch areas taken from them overstate the spacing;
+  // overstated areas raise the winding number inside above 1 and move its 1/2 level outward
+  // (measured on a box with 30k points: +0.24 mm at 1 mm noise, +1.0 mm at 2 mm, before this).
+  report.noise_estimate = estimate_surface_noise(points, neighbours);
   if (options.project_to_local_planes) {
-    points = project_to_local_planes(points, neighbours);
+    const double bandwidth = std::max(kDenoiseBandwidth * report.noise_estimate, 0.25 * voxel);
+    points = project_to_local_planes(points, neighbours, bandwidth);
     tree.emplace(points);
+    neighbours = find_neighbours(*tree, points, k);
   }
 
   // 4. Normals and their signs.
@@ -321,12 +334,21 @@ TriangleMesh reconstruct_point_cloud(const PointCloud& cloud, const PointCloudOp
     }
   }
 
-  // Patch areas: k neighbours within distance d_k cover about pi d_k^2 of surface.
+  // Patch areas: k neighbours within tangential distance r_k cover about pi r_k^2 of surface.
+  // Tangential, on the denoised samples: the 3-D distances of noisy points overstate the
+  // spacing, and overstated areas raise the winding number inside above 1, which moves its 1/2
+  // level outward (by ~0.3 mm at 1 mm noise before this was measured tangentially).
   std::vector<double> areas(points.size());
   std::vector<double> nearest(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     const int found = neighbours.count(i);
-    areas[i] = found > 0 ? std::numbers::pi * neighbours.squared_distance_at(i, found - 1) / found : 0.0;
+    double farthest = 0.0;
+    for (int m = 0; m < found; ++m) {
+      const Vector3d d = points[static_cast<std::size_t>(neighbours.at(i, m))] - points[i];
+      const double along = normals[i].dot(d);
+      farthest = std::max(farthest, d.squaredNorm() - along * along);
+    }
+    areas[i] = found > 0 ? std::numbers::pi * farthest / found : 0.0;
     nearest[i] = found > 0 ? std::sqrt(neighbours.squared_distance_at(i, 0)) : 0.0;
   }
   std::nth_element(nearest.begin(), nearest.begin() + static_cast<std::ptrdiff_t>(nearest.size() / 2), nearest.end());
@@ -350,6 +372,16 @@ TriangleMesh reconstruct_point_cloud(const PointCloud& cloud, const PointCloudOp
   const ScalarGrid grid = evaluate_field(winding, points, grid_lower, cell, coarse_cells);
   TriangleMesh mesh = marching_tetrahedra(grid);
   require(!mesh.faces.empty(), name + ": the reconstruction is empty (the normals may point inward)");
+  // 6. The level set's vertices onto the local planes of the samples (surface_projection.hpp):
+  // the grid's interpolation and the samples' softening leave it a fraction of a cell off.
+  {
+    SurfaceProjectionOptions projection;
+    projection.neighbours = k;
+    projection.bandwidth = std::max(kProjectionBandwidth * estimate_surface_noise(points, neighbours), 0.25 * cell);
+    projection.max_move = cell;
+    projection.max_gap = 2.0 * cell;
+    project_vertices_onto_samples(mesh, *tree, points, projection);
+  }
   report.reconstruction_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 

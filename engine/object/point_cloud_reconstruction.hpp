@@ -1,8 +1,10 @@
 #pragma once
-// From an observed point cloud to a closed triangle mesh: validation, statistical outlier
-// removal, normals (given, or PCA oriented toward the camera), per-point patch areas, the
-// cloud's fast winding number (point_winding_number.hpp) on a grid refined near the points and
-// the surface, and its 1/2 level set by marching tetrahedra.
+// From an observed point cloud to a closed triangle mesh: validation, voxel averaging,
+// statistical outlier removal, a noise estimate and denoising onto reweighted local planes
+// (point_denoise.hpp), normals (given, or PCA oriented toward the camera), per-point patch
+// areas from tangential distances, the cloud's fast winding number (point_winding_number.hpp)
+// on a grid refined near the points and the surface, its 1/2 level set by marching tetrahedra,
+// and that surface's vertices projected onto the samples' local planes (surface_projection.hpp).
 //
 // The unseen side is CLOSED by the reconstruction: where the cameras saw nothing, the winding
 // number's 1/2 level spans the hole with the smoothest membrane the seen patches imply, so the

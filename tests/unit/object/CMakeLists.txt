@@ -29,5 +29,7 @@ frogger_add_test(object_convex_pieces_fit_test SOURCES convex_pieces_fit_test.cp
 # tetrahedra, normals, outliers, reconstruction vs analytic SDFs, back-projection, bad input.
 frogger_add_test(object_point_cloud_test SOURCES point_cloud_test.cpp test_helpers.cpp
   LIBS frogger_object LABELS unit)
+frogger_add_test(object_point_surface_accuracy_test SOURCES point_surface_accuracy_test.cpp
+  LIBS frogger_object LABELS unit)
 frogger_add_test(object_depth_image_test SOURCES depth_image_test.cpp
   LIBS frogger_object LABELS unit)
