@@ -376,7 +376,7 @@ TriangleMesh reconstruct_point_cloud(const PointCloud& cloud, const PointCloudOp
   // the grid's interpolation and the samples' softening leave it a fraction of a cell off.
   {
     SurfaceProjectionOptions projection;
-    projection.neighbours = k;
+    projection.neighbours = std::min(2 * k, 64);  // 6 coefficients: more samples than denoising uses
     projection.bandwidth = std::max(kProjectionBandwidth * estimate_surface_noise(points, neighbours), 0.25 * cell);
     projection.max_move = cell;
     projection.max_gap = 2.0 * cell;
