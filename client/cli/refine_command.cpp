@@ -343,7 +343,7 @@ void add_trial_command(CLI::App& app, int& exit_status, bool generate) {
                    "Camera position X,Y,Z (m) that saw the cloud; repeat for several (normals face it)")
       ->needs(cloud);
   command->add_option("--grid-resolution", options->cloud.grid_resolution,
-                      "Reconstruction grid cells along the cloud's longest side (16 to 256; default 96)")
+                      "Reconstruction grid cells along the cloud's longest side (16 to 256; default 64)")
       ->check(CLI::Range(16, 256))
       ->needs(cloud);
   command->add_option("--n", options->num_trials, "Number of trials")->check(CLI::Range(1, 1000000))->capture_default_str();

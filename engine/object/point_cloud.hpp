@@ -32,7 +32,7 @@ struct PointCloudOptions {
   double outlier_std_ratio = 3.0;
   /// Cells of the reconstruction grid along the cloud's longest side, in [16, 256]. The
   /// surface resolves features down to about two cells.
-  int grid_resolution = 96;
+  int grid_resolution = 64;
   /// Move each sample onto the least-squares plane of its neighbours before reconstructing
   /// (point_denoise.hpp): 1 mm sensor noise becomes ~0.2 mm; edges round off by ~a cell.
   bool project_to_local_planes = true;

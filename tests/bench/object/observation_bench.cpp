@@ -10,16 +10,17 @@
 //   view2  that view and a second one from the opposite side.
 // It reconstructs each with ObjectModel::from_point_cloud, refines grasps on the reconstruction
 // (floating Allegro hand, object at the origin) and judges every grasp found feasible there on
-// the TRUE object with the independent check (GraspValidator): feasible on the truth (default
-// tolerances: |s| <= 0.5 mm at each contact, collisions within 1 mm), feasible on the truth
-// with the surface tolerance relaxed to 1 mm, and m·l* on the truth. Beside it the same trials
+// the TRUE object with the independent check (GraspValidator): feasible on the truth = surface
+// and collision tolerances (|s| <= 0.5 mm at each contact, collisions within 1 mm; also with
+// the surface tolerance relaxed to 1 mm), m·l* on the truth, and how many also keep m·l* >= l̄
+// there (the normals of a reconstruction differ from the truth's). Beside it the same trials
 // refined on the true mesh. Reconstruction error against the truth: |SDF of the model| at
 // 20,000 clean samples of the true surface (median, 95th percentile) and its signed median
 // (> 0: the model lies outside the truth). The pick simulation is not run here.
 //
 // Usage: observation_bench [trials=8] [objects=box,cylinder] [observations=full,view1,view2]
 //                          [noise_mm=0,1,2] [points=100000] [edge_margin_mm=4] [threads=1]
-//                          [ycb_dir=../shared/ycb]
+//                          [ycb_dir=../shared/ycb] [grid_resolution=default]
 // edge_margin_mm is RefineOptions::edge_margin for the refinement on the reconstruction and
 // on the true mesh alike (0 = off): reconstructions round creases by about a grid cell, and
 // the min-weight metric seeks edges. Prints a Markdown table.
@@ -31,6 +32,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <map>
 #include <random>
 #include <sstream>
 #include <string>
@@ -154,27 +156,48 @@ struct Judged {
   int feasible_on_truth = 0;
   int feasible_on_truth_1mm = 0;
   std::vector<double> min_weight_on_truth;  // of grasps feasible on the truth
+  int meets_min_weight = 0;                 // of those, m·l* on the truth >= l̄
+  std::map<std::string, int> failed;        // which group failed on the truth
 };
 
-Judged judge(const frogger::RefineScenePtr& model_scene, const frogger::RefineScenePtr& truth_scene,
-             const frogger::RefineScenePtr& truth_scene_1mm, int trials, int threads) {
+// The "feasible on the truth": the contacts within the surface tolerance of the true
+// surface and every collision pair within its tolerance (joint limits and couplings depend on
+// q only). m·l* on the truth is reported beside it, and also whether it still meets l̄; the
+// edge margin is a choice of the refinement, not part of the judgement.
+bool feasible_on_truth(const frogger::GraspEvaluation& e, const frogger::RefineTolerances& t, double surface) {
+  return e.violations.surface <= surface && e.violations.collision <= t.collision &&
+         e.violations.joint_limits <= t.joint_limits && e.violations.coupling <= t.coupling;
+}
+
+Judged judge(const frogger::RefineScenePtr& model_scene, const frogger::RefineScenePtr& truth_scene, int trials,
+             int threads, const frogger::RefineOptions& options) {
   const frogger::HeuristicSampler sampler = frogger::make_sampler(*model_scene);
   const std::vector<frogger::TrialResult> results = frogger::generate_trials(model_scene, sampler, trials, threads);
   frogger::GraspValidator validator(truth_scene);
-  frogger::GraspValidator validator_1mm(truth_scene_1mm);
+  const frogger::RefineTolerances& t = options.tolerances;
   Judged out;
   for (const frogger::TrialResult& trial : results) {
     ++out.trials;
     out.feasible_on_model += trial.feasible ? 1 : 0;
     if (!trial.feasible) continue;
     const frogger::GraspEvaluation truth = validator.evaluate(trial.result.q, trial.result.R_ref);
-    if (truth.feasible) {
+    if (feasible_on_truth(truth, t, t.surface)) {
       ++out.feasible_on_truth;
       out.min_weight_on_truth.push_back(truth.normalized_min_weight);
+      if (truth.normalized_min_weight >= options.min_normalized_min_weight - t.min_weight) ++out.meets_min_weight;
+    } else {
+      const frogger::ConstraintViolations& v = truth.violations;
+      ++out.failed[v.surface > t.surface ? "surface" : v.collision > t.collision ? "collision" : "limits"];
     }
-    out.feasible_on_truth_1mm += validator_1mm.evaluate(trial.result.q, trial.result.R_ref).feasible ? 1 : 0;
+    out.feasible_on_truth_1mm += feasible_on_truth(truth, t, 1e-3) ? 1 : 0;
   }
   return out;
+}
+
+std::string failures(const Judged& judged) {
+  std::string out;
+  for (const auto& [group, count] : judged.failed) out += (out.empty() ? "" : ", ") + group + " " + std::to_string(count);
+  return out.empty() ? "-" : out;
 }
 
 double median(std::vector<double> v) {
@@ -201,17 +224,20 @@ int main(int argc, char** argv) {
   const double edge_margin = (argc > 6 ? std::atof(argv[6]) : 4.0) * 1e-3;
   const int threads = argc > 7 ? std::atoi(argv[7]) : 1;
   const std::string ycb_dir = argc > 8 ? argv[8] : "../shared/ycb";
+  frogger::PointCloudOptions cloud_options;
+  if (argc > 9) cloud_options.grid_resolution = std::atoi(argv[9]);
 
   const frogger::RobotModelPtr robot = frogger::load_builtin_robot("allegro_rh");
   frogger::RefineOptions options;
   options.seed = 1;
   options.edge_margin = edge_margin;
-  frogger::RefineOptions options_1mm = options;
-  options_1mm.tolerances.surface = 1e-3;
-  std::printf("edge margin %.1f mm, %d trials per row, %d thread(s)\n\n", edge_margin * 1e3, trials, threads);
+  frogger::RefineOptions truth_options = options;
+  truth_options.edge_margin = 0.0;  // judged without it
+  std::printf("edge margin %.1f mm, %d trials per row, %d thread(s), grid %d\n\n", edge_margin * 1e3, trials, threads,
+              cloud_options.grid_resolution);
   std::printf("| object | observation | noise (mm) | points | recon (s) | model MB | err median / p95 (mm) | signed "
-              "median (mm) | feasible on model | feasible on truth | on truth, 1 mm surface tol. | median m·l* on "
-              "truth |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+              "median (mm) | feasible on model | feasible on truth | on truth, 1 mm surface tol. | failed on truth | "
+              "also m·l* >= l̄ on truth | median m·l* on truth |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& name : objects) {
     std::shared_ptr<const frogger::ObjectModel> truth;
     if (name.rfind("ycb:", 0) == 0) {
@@ -225,13 +251,13 @@ int main(int argc, char** argv) {
     } else {
       truth = frogger::load_builtin_object(name);
     }
-    const auto truth_scene = frogger::RefineScene::create(robot, truth, Eigen::Isometry3d::Identity(), options);
-    const auto truth_scene_1mm = frogger::RefineScene::create(robot, truth, Eigen::Isometry3d::Identity(), options_1mm);
-    const Judged baseline = judge(truth_scene, truth_scene, truth_scene_1mm, trials, threads);
-    std::printf("| %s | true mesh | - | - | - | %.1f | - | - | %d/%d | %d/%d | %d/%d | %.3f |\n", name.c_str(),
+    const auto truth_scene = frogger::RefineScene::create(robot, truth, Eigen::Isometry3d::Identity(), truth_options);
+    const auto truth_refine_scene = frogger::RefineScene::create(robot, truth, Eigen::Isometry3d::Identity(), options);
+    const Judged baseline = judge(truth_refine_scene, truth_scene, trials, threads, options);
+    std::printf("| %s | true mesh | - | - | - | %.1f | - | - | %d/%d | %d/%d | %d/%d | %s | %d/%d | %.3f |\n", name.c_str(),
                 static_cast<double>(truth->memory_bytes()) / 1e6, baseline.feasible_on_model, baseline.trials,
                 baseline.feasible_on_truth, baseline.trials, baseline.feasible_on_truth_1mm, baseline.trials,
-                median(baseline.min_weight_on_truth));
+                failures(baseline).c_str(), baseline.meets_min_weight, baseline.trials, median(baseline.min_weight_on_truth));
     std::fflush(stdout);
     const frogger::AxisAlignedBox box = truth->bounding_box();
     const Vector3d centre = 0.5 * (box.lower + box.upper);
@@ -260,7 +286,7 @@ int main(int argc, char** argv) {
         const auto start = std::chrono::steady_clock::now();
         std::shared_ptr<const frogger::ObjectModel> model;
         try {
-          model = frogger::ObjectModel::from_point_cloud(cloud, frogger::PointCloudOptions{});
+          model = frogger::ObjectModel::from_point_cloud(cloud, cloud_options);
         } catch (const std::exception& error) {
           std::printf("| %s | %s | %.0f | %zu | failed: %s |\n", name.c_str(), observation.c_str(), noise_mm,
                       cloud.points.size(), error.what());
@@ -274,13 +300,13 @@ int main(int argc, char** argv) {
           abs_error.push_back(std::abs(signed_error.back()));
         }
         const auto model_scene = frogger::RefineScene::create(robot, model, Eigen::Isometry3d::Identity(), options);
-        const Judged judged = judge(model_scene, truth_scene, truth_scene_1mm, trials, threads);
-        std::printf("| %s | %s | %.0f | %zu | %.2f | %.1f | %.2f / %.2f | %+.3f | %d/%d | %d/%d | %d/%d | %.3f |\n",
+        const Judged judged = judge(model_scene, truth_scene, trials, threads, options);
+        std::printf("| %s | %s | %.0f | %zu | %.2f | %.1f | %.2f / %.2f | %+.3f | %d/%d | %d/%d | %d/%d | %s | %d/%d | %.3f |\n",
                     name.c_str(), observation.c_str(), noise_mm, cloud.points.size(), seconds,
                     static_cast<double>(model->memory_bytes()) / 1e6, median(abs_error) * 1e3,
                     quantile(abs_error, 0.95) * 1e3, median(signed_error) * 1e3, judged.feasible_on_model,
                     judged.trials, judged.feasible_on_truth, judged.trials, judged.feasible_on_truth_1mm, judged.trials,
-                    median(judged.min_weight_on_truth));
+                    failures(judged).c_str(), judged.meets_min_weight, judged.trials, median(judged.min_weight_on_truth));
         std::fflush(stdout);
       }
     }

@@ -181,7 +181,7 @@ TEST(PointOutliers, StrayPointsAreRemovedSurfacePointsKept) {
 }
 
 // Tests reconstruct on a coarser grid than the default (48 cells along the longest side, not
-// 96) to stay short under sanitizers; bounds are stated for that grid.
+// 64) to stay short under sanitizers; bounds are stated for that grid.
 PointCloudOptions test_options() {
   PointCloudOptions options;
   options.grid_resolution = 48;
