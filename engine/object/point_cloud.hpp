@@ -32,7 +32,7 @@ struct PointCloudOptions {
   double outlier_std_ratio = 3.0;
   /// Cells of the reconstruction grid along the cloud's longest side, in [16, 256]. The
   /// surface resolves features down to about two cells.
-  int grid_resolution = 96;
+  int grid_resolution = 64;
   /// Move each sample onto the least-squares plane of its neighbours before reconstructing
   /// (point_denoise.hpp): 1 mm sensor noise becomes ~0.2 mm; edges round off by ~a cell.
   bool project_to_local_planes = true;
@@ -51,6 +51,10 @@ struct PointCloudReport {
   bool normals_estimated = false;  ///< false: the given normals were used
   double point_spacing = 0.0;      ///< median distance of a sample to its nearest neighbour [m]
   double grid_cell = 0.0;          ///< cell size of the reconstruction grid [m]
+  /// Noise of the samples across the surface before denoising [m]: the median RMS distance of
+  /// a sample and its neighbours to their least-squares plane (about 0.7 sigma for Gaussian
+  /// noise of sigma per axis on clouds as dense as the grid; curvature adds ~r^2 / 8R).
+  double noise_estimate = 0.0;
   /// |signed distance| of the reconstruction at the used points (at most 20,000 of them,
   /// evenly strided) [m]: median and 95th percentile.
   double distance_median = 0.0;
