@@ -5,6 +5,7 @@
 #include <string>
 
 #include "common/error.hpp"
+#include "robot/robot_model.hpp"
 
 namespace frogger {
 namespace {
@@ -68,7 +69,9 @@ void validate_refine_options(const RefineOptions& o) {
            o.min_normalized_min_weight);
   }
   require_in_range("min_distance (d_min)", o.min_distance, 0.0, 0.1);
-  require_in_range("fingertip_penetration (d_pen)", o.fingertip_penetration, 0.0, 0.01);
+  if (o.fingertip_penetration) {
+    require_in_range("fingertip_penetration (d_pen)", *o.fingertip_penetration, 0.0, 0.01);
+  }
   require_in_range("edge_margin", o.edge_margin, 0.0, 0.02);
   require_positive("activation_distance", o.activation_distance);
   if (o.activation_distance <= o.min_distance) {
@@ -101,10 +104,10 @@ void validate_refine_options(const RefineOptions& o) {
   }
 }
 
-CollisionSettings collision_settings(const RefineOptions& options) {
+CollisionSettings collision_settings(const RefineOptions& options, const RobotModel& robot) {
   CollisionSettings settings;
   settings.d_min = options.min_distance;
-  settings.d_pen = options.fingertip_penetration;
+  settings.d_pen = options.fingertip_penetration.value_or(robot.fingertip_penetration());
   settings.activation_distance = options.activation_distance;
   settings.table = options.table;
   return settings;

@@ -5,12 +5,15 @@
 
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "collision/collision_settings.hpp"
 #include "object/sdf_query.hpp"
 
 namespace frogger {
+
+class RobotModel;
 
 enum class RefineMethod : std::uint8_t {
   /// FRoGGeR: maximize the min-weight metric l* subject to m·l* ≥ l̄.
@@ -68,7 +71,10 @@ struct RefineOptions {
 
   // Collision constraints φ_k ≥ d_k.
   double min_distance = 1e-3;           ///< d_min ≥ 0 for every pair but fingertip–object (m)
-  double fingertip_penetration = 3e-3;  ///< d_pen in [0, 0.01]: fingertip link may sink (m)
+  /// d_pen in [0, 0.01]: how deep a fingertip link may sink into the object (m). Unset: the
+  /// robot's own (RobotModel::fingertip_penetration(), from its hand spec; 3 mm when the spec
+  /// has none). RefineScene::options() always holds the value in force.
+  std::optional<double> fingertip_penetration;
   double activation_distance = 0.03;    ///< pairs farther apart are inactive (m), > d_min
   /// The plane z = 0 of the world is an obstacle (arm on a table; see table_object_pose()).
   bool table = false;
@@ -109,6 +115,7 @@ struct RefineOptions {
 void validate_refine_options(const RefineOptions& options);
 
 /// The collision settings implied by the options (d_min, d_pen, activation, table).
-CollisionSettings collision_settings(const RefineOptions& options);
+/// The collision settings of `options`; an unset fingertip_penetration is the robot's.
+CollisionSettings collision_settings(const RefineOptions& options, const RobotModel& robot);
 
 }  // namespace frogger

@@ -44,7 +44,9 @@ RefineScenePtr RefineScene::create(RobotModelPtr robot, std::shared_ptr<const Ob
                                   std::to_string(-lowest_z) +
                                   " m below the table plane z = 0 (see table_object_pose)");
   }
-  return RefineScenePtr(new RefineScene(std::move(robot), std::move(object), X_WO, options));
+  RefineOptions resolved = options;  // the robot's d_pen when the options set none
+  if (!resolved.fingertip_penetration) resolved.fingertip_penetration = robot->fingertip_penetration();
+  return RefineScenePtr(new RefineScene(std::move(robot), std::move(object), X_WO, resolved));
 }
 
 RefineScene::RefineScene(RobotModelPtr robot, std::shared_ptr<const ObjectModel> object,
@@ -58,7 +60,7 @@ RefineScene::RefineScene(RobotModelPtr robot, std::shared_ptr<const ObjectModel>
       p_OR_(options.torque_reference == TorqueReference::kCenterOfMass ? object_->mass_properties().center_of_mass
                                                                         : Eigen::Vector3d::Zero()),
       collision_scene_(std::make_shared<const CollisionScene>(robot_, object_, X_WO,
-                                                              collision_settings(options))) {}
+                                                              collision_settings(options, *robot_))) {}
 
 Eigen::Isometry3d table_object_pose(const ObjectModel& object, double distance_in_front) {
   require(std::isfinite(distance_in_front),

@@ -91,7 +91,7 @@ HandSpec parse_hand_spec(const std::string& json_text, const std::string& source
   const SpecReader reader(source);
   reader.check_keys(root, "(top level)",
                     {"name", "urdf", "base", "fingertips", "palm", "nominal_joints",
-                     "ignore_collision_pairs"});
+                     "ignore_collision_pairs", "fingertip_penetration"});
   HandSpec spec;
   spec.name = reader.string(reader.member(root, "name", "(top level)"), "'name'");
   if (spec.name.empty()) reader.fail("'name'", "must not be empty");
@@ -137,6 +137,13 @@ HandSpec parse_hand_spec(const std::string& json_text, const std::string& source
       reader.member(palm, "finger_direction", "'palm'"), "palm.finger_direction");
   if (std::abs(spec.palm.normal.dot(spec.palm.finger_direction)) > 1e-3) {
     reader.fail("'palm'", "normal and finger_direction must be orthogonal");
+  }
+
+  if (root.contains("fingertip_penetration")) {
+    spec.fingertip_penetration = reader.number(root["fingertip_penetration"], "'fingertip_penetration'");
+    if (!(spec.fingertip_penetration >= 0.0 && spec.fingertip_penetration <= 0.01)) {
+      reader.fail("'fingertip_penetration'", "must be in [0, 0.01] m");
+    }
   }
 
   if (root.contains("nominal_joints")) {

@@ -34,6 +34,9 @@ struct PalmSpec {
   Eigen::Vector3d finger_direction = Eigen::Vector3d::UnitZ(); ///< unit, link frame
 };
 
+/// d_pen of a hand spec without "fingertip_penetration" (m): the paper's 3 mm.
+inline constexpr double kDefaultFingertipPenetration = 3e-3;
+
 struct HandSpec {
   std::string name;
   std::string urdf;  ///< URDF filename relative to the spec's directory ("" when absent)
@@ -42,11 +45,15 @@ struct HandSpec {
   PalmSpec palm;
   std::vector<std::pair<std::string, double>> nominal_joints;  ///< sorted by joint name
   std::vector<std::pair<std::string, std::string>> ignore_collision_pairs;
+  /// The refiner's default d_pen for this hand (m, in [0, 0.01]): how deep a fingertip link may
+  /// sink into the object when a request does not say (RefineOptions::fingertip_penetration).
+  /// A property of the tip's geometry; absent from the spec: 3 mm, the paper's value.
+  double fingertip_penetration = kDefaultFingertipPenetration;
 };
 
 /// Parses the JSON text of a hand spec. `source` names it in error messages (a path or a
 /// label). Throws InputError for malformed JSON, unknown or missing keys, wrong types,
-/// non-finite numbers, non-positive radii and palm axes that are not unit and orthogonal.
+/// non-finite numbers, non-positive radii, fingertip_penetration outside [0, 0.01] m and palm axes that are not unit and orthogonal.
 HandSpec parse_hand_spec(const std::string& json_text, const std::string& source);
 
 }  // namespace frogger

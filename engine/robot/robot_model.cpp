@@ -89,6 +89,7 @@ class RobotModelBuilder {
 
     model_.name_ = spec.name;
     model_.base_type_ = spec.base;
+    model_.fingertip_penetration_ = spec.fingertip_penetration;
     add_link_subtree(*urdf_model->getRoot(), -1);
     assign_coordinates();
     assign_rigid_bodies();

@@ -112,6 +112,8 @@ class RobotModel {
 
   const std::vector<Fingertip>& fingertips() const { return fingertips_; }
   const PalmFrame& palm() const { return palm_; }
+  /// The hand spec's d_pen (m): the refiner's fingertip-penetration bound when a request sets none.
+  double fingertip_penetration() const { return fingertip_penetration_; }
   /// Nominal pre-grasp configuration: base coordinates 0, named joints from the hand spec,
   /// unnamed mimic followers from their leader, other joints 0 clamped into their limits.
   const Eigen::VectorXd& nominal_q() const { return nominal_q_; }
@@ -142,6 +144,7 @@ class RobotModel {
   Eigen::VectorXd coupling_b_;
   std::vector<Fingertip> fingertips_;
   PalmFrame palm_;
+  double fingertip_penetration_ = kDefaultFingertipPenetration;
   Eigen::VectorXd nominal_q_;
   std::vector<std::pair<int, int>> collision_pairs_;
   std::vector<std::string> warnings_;

@@ -83,7 +83,7 @@ struct BenchOptions {
   std::uint64_t sim_seed = 0;
   std::string pickup_controller = "grasp_controller";  // SimOptions::pickup_controller
   std::string render_dir;
-  double fingertip_penetration = RefineOptions{}.fingertip_penetration;  // d_pen (m)
+  std::optional<double> fingertip_penetration;  // d_pen (m); unset: the robot's (hand spec)
 #ifdef FROGGER_WITH_SIM
   double squeeze_time_s = SimOptions{}.squeeze_time_s;
   bool object_table_contact = SimOptions{}.object_table_contact;
@@ -606,10 +606,11 @@ int main(int argc, char** argv) {
   app.add_option("--pickup-controller", options.pickup_controller,
                  "How the simulated hand holds the object: grasp_controller (the paper's) or servo_squeeze")
       ->capture_default_str();
-  app.add_option("--fingertip-penetration", options.fingertip_penetration,
-                 "d_pen: how deep (m) a fingertip's own geometry may sink into the object")
-      ->check(CLI::Range(0.0, 0.01))
-      ->capture_default_str();
+  app.add_option_function<double>(
+         "--fingertip-penetration", [&options](double d_pen) { options.fingertip_penetration = d_pen; },
+         "d_pen: how deep (m) a fingertip's own geometry may sink into the object (default: the "
+         "robot's, from its hand spec)")
+      ->check(CLI::Range(0.0, 0.01));
 #ifdef FROGGER_WITH_SIM
   app.add_option("--squeeze-time", options.squeeze_time_s,
                  "Closing: the grasp controller's force ramp / the servo squeeze lasts this long (s)")

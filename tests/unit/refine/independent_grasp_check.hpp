@@ -476,7 +476,7 @@ inline std::string independent_check(const RefineScene& scene, const RefineResul
           const Eigen::Vector3d p_W = X_WG * p_G;
           if (near_object(p_W, 0.002)) deepest = std::min(deepest, object_sdf(X_OW * p_W));
         }
-        if (deepest < -options.fingertip_penetration - tol.collision) {
+        if (deepest < -options.fingertip_penetration.value() - tol.collision) {
           failures += " fingertip-object " + robot.links()[link].name + " (" + std::to_string(deepest) + ")";
         }
         continue;

@@ -94,9 +94,22 @@ TEST(EdgeMarginRows, LayoutForBothMethods) {
   }
 }
 
+// The fixtures' options are pinned rather than taken from the refiner's or the hand's
+// defaults, so that the grasp the rows are differentiated at (whose contacts must reach the
+// box's edges and leave rows active and inactive) does not move when a default does: the
+// paper's μ, l̄ and d_pen = 3 mm, with which seed 31 gives such a grasp on both boxes.
+RefineOptions pinned_options() {
+  RefineOptions options;
+  options.friction_coefficient = 0.7;
+  options.min_normalized_min_weight = 0.3;
+  options.min_distance = 1e-3;
+  options.fingertip_penetration = 3e-3;
+  return options;
+}
+
 // A feasible grasp (no margin) of `object_name`, to start from contacts on the surface.
 RefineResult grasp_on(const std::string& object_name, std::uint64_t seed) {
-  RefineOptions options;
+  RefineOptions options = pinned_options();
   options.max_solves_per_trial = 20;
   options.trial_time_limit_s = 30.0;
   const RefineScenePtr scene = test::make_scene("allegro_rh", object_name, options);
@@ -170,7 +183,8 @@ void check_edge_rows(GraspProblem& problem, const Eigen::VectorXd& q, const std:
 
 void check_gradients(const std::string& object_name, RefineMethod method) {
   const RefineResult start = grasp_on(object_name, 31);
-  RefineOptions options;
+  ASSERT_TRUE(start.feasible()) << object_name << ": the fixture found no grasp to start from";
+  RefineOptions options = pinned_options();
   options.method = method;
   options.edge_margin = kMargin;
   const RefineScenePtr scene = test::make_scene("allegro_rh", object_name, options);

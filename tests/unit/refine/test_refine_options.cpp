@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -135,6 +137,39 @@ TEST(CandidateSeed, DependsOnSeedAndIndex) {
   EXPECT_NE(candidate_seed(7, 3), candidate_seed(7, 4));
   EXPECT_NE(candidate_seed(7, 3), candidate_seed(8, 3));
   EXPECT_NE(candidate_seed(0, 1), candidate_seed(1, 0));
+}
+
+// The fingertip–object bound −d_pen of every fingertip link of `scene`'s collision scene.
+std::vector<double> fingertip_bounds(const RefineScene& scene) {
+  std::vector<double> bounds;
+  for (const CollisionPair& pair : scene.collision_scene()->pairs()) {
+    if (pair.kind != PairKind::kObject) continue;
+    for (const Fingertip& tip : scene.robot().fingertips()) {
+      if (tip.link == pair.link_a) bounds.push_back(pair.required_distance);
+    }
+  }
+  return bounds;
+}
+
+TEST(RefineOptions, UnsetFingertipPenetrationIsTheRobots) {
+  for (const auto& [robot, d_pen] : {std::pair{"allegro_rh", 1e-3}, std::pair{"barrett_bh280", 3e-3}}) {
+    SCOPED_TRACE(robot);
+    const RefineScenePtr scene = test::make_scene(robot, "analytic_sphere");
+    ASSERT_TRUE(scene->options().fingertip_penetration.has_value());
+    EXPECT_EQ(*scene->options().fingertip_penetration, d_pen);
+    EXPECT_EQ(*scene->options().fingertip_penetration, scene->robot().fingertip_penetration());
+    const std::vector<double> bounds = fingertip_bounds(*scene);
+    EXPECT_EQ(bounds.size(), scene->robot().fingertips().size());
+    for (double bound : bounds) EXPECT_EQ(bound, -d_pen);
+  }
+  // An explicit value wins over the robot's, also 0 and the paper's 3 mm on allegro_rh.
+  for (double explicit_d_pen : {0.0, 2e-3, 3e-3}) {
+    RefineOptions options;
+    options.fingertip_penetration = explicit_d_pen;
+    const RefineScenePtr scene = test::make_scene("allegro_rh", "analytic_sphere", options);
+    EXPECT_EQ(*scene->options().fingertip_penetration, explicit_d_pen);
+    for (double bound : fingertip_bounds(*scene)) EXPECT_EQ(bound, -explicit_d_pen);
+  }
 }
 
 }  // namespace

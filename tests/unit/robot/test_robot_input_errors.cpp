@@ -169,6 +169,20 @@ TEST(RobotInputErrors, HandSpecUnknownKeysAndBadValues) {
   expect_input_error(kUrdf, replaced(kSpec, "\"normal\": [1, 0, 0]", "\"normal\": [0, 0, 1]"),
                      {"palm", "orthogonal"});
   expect_input_error(kUrdf, replaced(kSpec, "}\n}", "}"), {"two_links.hand.json", "not valid JSON"});
+  for (const char* bad : {"-0.001", "0.02", "\"1mm\""}) {
+    expect_input_error(kUrdf, replaced(kSpec, "\"base\"", std::string("\"fingertip_penetration\": ") + bad + ", \"base\""),
+                       {"two_links.hand.json", "'fingertip_penetration'"});
+  }
+}
+
+TEST(RobotInputErrors, HandSpecFingertipPenetration) {
+  EXPECT_EQ(load(kUrdf)->fingertip_penetration(), 3e-3);  // absent: the paper's 3 mm
+  EXPECT_EQ(load(kUrdf, replaced(kSpec, "\"base\"", "\"fingertip_penetration\": 0.0015, \"base\""))
+                ->fingertip_penetration(),
+            0.0015);
+  EXPECT_EQ(load(kUrdf, replaced(kSpec, "\"base\"", "\"fingertip_penetration\": 0, \"base\""))
+                ->fingertip_penetration(),
+            0.0);
 }
 
 TEST(RobotInputErrors, MeshProblems) {

@@ -255,6 +255,30 @@ TEST(BuiltinRobots, AllegroHasTheDocumentedShape) {
   EXPECT_EQ(model->fingertips().size(), 4u);
 }
 
+// A hand's d_pen follows from its tips (README, "Why our grasps drop"): below the paper's 3 mm
+// only where every fingertip's contact surface is a collision sphere of its link (the spec's
+// radius, the contact point on it), whose overlap with the object is the signed distance
+// d_pen bounds; Barrett's distal links are cylinders and keep 3 mm.
+TEST(BuiltinRobots, FingertipPenetrationFollowsTheTipGeometry) {
+  for (const std::string& name : builtin_robot_names()) {
+    SCOPED_TRACE(name);
+    const RobotModelPtr model = load_builtin_robot(name);
+    bool sphere_tips = true;
+    for (const Fingertip& tip : model->fingertips()) {
+      bool on_a_sphere = false;
+      for (const CollisionShape& shape : model->link(tip.link).collision_shapes) {
+        on_a_sphere = on_a_sphere || (shape.type == ShapeType::kSphere && std::abs(shape.radius - tip.radius) < 1e-9 &&
+                                      std::abs((tip.p_LC - shape.X_LG.translation()).norm() - tip.radius) < 1e-6);
+      }
+      sphere_tips = sphere_tips && on_a_sphere;
+    }
+    EXPECT_EQ(model->fingertip_penetration(), sphere_tips ? 1e-3 : 3e-3);
+  }
+  EXPECT_EQ(load_builtin_robot("allegro_rh")->fingertip_penetration(), 1e-3);
+  EXPECT_EQ(load_builtin_robot("fr3_allegro_rh")->fingertip_penetration(), 1e-3);
+  EXPECT_EQ(load_builtin_robot("barrett_bh280")->fingertip_penetration(), 3e-3);
+}
+
 TEST(BuiltinRobots, UnknownNameListsTheAvailableOnes) {
   try {
     load_builtin_robot("no_such_robot");

@@ -81,12 +81,13 @@ TEST(GraspSimulation, RefinedSphereGraspHolds) {
   // Pressed at f_min, not pushed in: BODex's bar is 1 mm.
   EXPECT_GT(r.penetration_m, 0.0);
   EXPECT_LT(r.penetration_m, 1e-3);
-  // Diagnostics: at q* the tip spheres sink into the sphere by at most d_pen + the check's
+  // Diagnostics: at q* the tip spheres sink into the sphere by at most d_pen (the hand's own,
+  // options leave it unset) + the check's
   // collision tolerance; no other link touches it; every fingertip stays on through the pickup
   // and the torque limits never bind for a 40 g ball.
   const RefineOptions refine_defaults;
   EXPECT_GT(r.initial_penetration_m, 0.0);
-  EXPECT_LT(r.initial_penetration_m, refine_defaults.fingertip_penetration + refine_defaults.tolerances.collision);
+  EXPECT_LT(r.initial_penetration_m, g.robot->fingertip_penetration() + refine_defaults.tolerances.collision);
   EXPECT_EQ(r.other_links_in_contact, 0);
   EXPECT_EQ(r.shaky_pickup.min_fingertips_in_contact, 4);
   EXPECT_LT(r.shaky_pickup.max_torque_excess_n_m, 1e-9);
