@@ -33,7 +33,7 @@ struct RefineSettings {
   int pyramid_sides = 4;                   ///< ns
   double min_normalized_min_weight = 0.3;  ///< l̄
   double min_distance = 1e-3;              ///< d_min, m
-  double fingertip_penetration = 3e-3;     ///< d_pen, m
+  std::optional<double> fingertip_penetration;  ///< d_pen, m; unset: the robot's (hand spec)
   FeasibilityTolerances tolerances;
   double xtol_rel = 1e-6;
   double xtol_abs = 1e-6;

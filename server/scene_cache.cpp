@@ -30,7 +30,8 @@ std::string scene_key(const RobotModel* robot, const ObjectModel* object,
   append_bytes(key, options.pyramid_sides);
   append_bytes(key, options.min_normalized_min_weight);
   append_bytes(key, options.min_distance);
-  append_bytes(key, options.fingertip_penetration);
+  append_bytes(key, options.fingertip_penetration.has_value());
+  append_bytes(key, options.fingertip_penetration.value_or(0.0));
   append_bytes(key, options.activation_distance);
   append_bytes(key, options.table);
   const RefineTolerances& t = options.tolerances;

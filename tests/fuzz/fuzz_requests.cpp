@@ -70,8 +70,9 @@ void check_settings(const RefineSettings& s) {
   FUZZ_CHECK(std::isfinite(s.min_normalized_min_weight) && s.min_normalized_min_weight < 1.0,
              "l_bar finite < 1");
   FUZZ_CHECK(std::isfinite(s.min_distance) && s.min_distance >= 0.0, "min_distance >= 0");
-  FUZZ_CHECK(std::isfinite(s.fingertip_penetration) && s.fingertip_penetration >= 0.0,
-             "fingertip_penetration >= 0");
+  FUZZ_CHECK(!s.fingertip_penetration ||
+                 (std::isfinite(*s.fingertip_penetration) && *s.fingertip_penetration >= 0.0),
+             "fingertip_penetration unset or >= 0");
   const frogger::server::FeasibilityTolerances& t = s.tolerances;
   for (const double tol : {t.joint_limits, t.surface, t.collision, t.min_weight, t.coupling,
                            t.force_closure, t.edge_margin}) {

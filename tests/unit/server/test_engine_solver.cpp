@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <random>
 #include <thread>
 
@@ -234,6 +235,10 @@ TEST(EngineOptions, MapEveryApiSetting) {
   EXPECT_EQ(o.max_solves_per_trial, 4);
   EXPECT_EQ(o.seed, 0u);  // jobs are seeded one by one
   EXPECT_TRUE(std::isinf(to_engine_options(RefineSettings{}).solve_time_limit_s));
+  // d_pen passes through unset (the robot's then applies) or as given.
+  EXPECT_FALSE(o.fingertip_penetration.has_value());
+  api.set_fingertip_penetration(2e-3);
+  EXPECT_EQ(to_engine_options(to_refine_settings(api, "options")).fingertip_penetration, std::optional<double>(2e-3));
   EXPECT_EQ(candidate_seed(99, 3), frogger::candidate_seed(99, 3));
 }
 

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "common/error.hpp"
@@ -160,6 +161,16 @@ TEST(RefineSettings, DefaultsAndRangeChecks) {
   options.Clear();
   options.set_pyramid_sides(2);
   EXPECT_NE(error_of([&] { to_refine_settings(options, "options"); }).find("options.pyramid_sides"),
+            std::string::npos);
+  // d_pen: unset stays unset (the robot's applies in the scene); an explicit value, 0 included, is kept.
+  EXPECT_FALSE(defaults.fingertip_penetration.has_value());
+  options.Clear();
+  options.set_fingertip_penetration(0.0);
+  EXPECT_EQ(to_refine_settings(options, "options").fingertip_penetration, std::optional<double>(0.0));
+  options.set_fingertip_penetration(3e-3);
+  EXPECT_EQ(to_refine_settings(options, "options").fingertip_penetration, std::optional<double>(3e-3));
+  options.set_fingertip_penetration(0.02);
+  EXPECT_NE(error_of([&] { to_refine_settings(options, "options"); }).find("options.fingertip_penetration"),
             std::string::npos);
 }
 
