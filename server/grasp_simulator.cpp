@@ -88,6 +88,12 @@ void fill_result(const GraspSimulationResult& r, ObjectCollisionKind geometry, v
   out->set_fingertips_in_contact(static_cast<std::uint32_t>(std::max(0, r.fingertips_in_contact)));
   out->set_squeeze_drift(r.squeeze_drift_m);
   out->set_penetration(r.penetration_m);
+  out->set_initial_penetration(r.initial_penetration_m);
+  out->set_other_links_in_contact(static_cast<std::uint32_t>(std::max(0, r.other_links_in_contact)));
+  out->set_min_fingertips_in_contact(static_cast<std::uint32_t>(std::max(0, s.min_fingertips_in_contact)));
+  out->set_max_force_residual(s.max_force_residual_n);
+  out->set_max_torque_residual(s.max_torque_residual_n_m);
+  out->set_max_torque_excess(s.max_torque_excess_n_m);
   out->set_object_geometry(to_string(geometry));
   for (const std::string& warning : r.warnings) out->add_warnings(warning);
   out->set_simulated_time(r.simulated_time_s);

@@ -82,6 +82,12 @@ GraspSimulationResult from_proto(const v1::SimulationResult& r) {
   result.fingertips_in_contact = static_cast<int>(r.fingertips_in_contact());
   result.squeeze_drift_m = r.squeeze_drift();
   result.penetration_m = r.penetration();
+  result.initial_penetration_m = r.initial_penetration();
+  result.other_links_in_contact = static_cast<int>(r.other_links_in_contact());
+  result.shaky_pickup.min_fingertips_in_contact = static_cast<int>(r.min_fingertips_in_contact());
+  result.shaky_pickup.max_force_residual_n = r.max_force_residual();
+  result.shaky_pickup.max_torque_residual_n_m = r.max_torque_residual();
+  result.shaky_pickup.max_torque_excess_n_m = r.max_torque_excess();
   result.warnings.assign(r.warnings().begin(), r.warnings().end());
   result.simulated_time_s = r.simulated_time();
   result.wall_time_s = r.wall_time();
