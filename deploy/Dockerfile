@@ -53,6 +53,7 @@ RUN apt-get update \
         libccd2 \
         liburdfdom-model3.0 \
         libtinyxml2-9 \
+        libminizip1 \
         libassimp5 \
         libqhull-r8.0 \
         libnlopt0 \
