@@ -81,7 +81,10 @@ class ObservationTest(unittest.TestCase):
         again = self.client.register_point_cloud(points, points / 0.04, options=FAST_GRID)
         self.assertEqual(again.id, with_normals.id)
         self.assertTrue(again.already_registered)
-        estimated = self.client.register_point_cloud(points, viewpoints=[0.0, 0.0, 0.5],
+        # Normals estimated and oriented toward the camera: the points that camera can see (a
+        # full sphere with one viewpoint would orient the back half inward).
+        seen = points[points[:, 2] > 0.005]
+        estimated = self.client.register_point_cloud(seen, viewpoints=[0.0, 0.0, 0.5],
                                                      options=FAST_GRID)
         self.assertTrue(estimated.message.report.point_cloud.normals_estimated)
         self.assertNotEqual(estimated.id, with_normals.id)
