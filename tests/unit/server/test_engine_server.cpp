@@ -481,6 +481,31 @@ long answered_list_models(int metrics_port) {
   return metrics_counter(metrics_port, "frogger_requests_total{method=\"ListModels\",code=\"OK\"}");
 }
 
+// Starts `count` replicas (one worker each) with their own metrics ports; `targets` becomes the
+// replica list of their addresses.
+void start_replicas(int count, std::vector<int>& metrics_ports, std::vector<std::unique_ptr<ServerProcess>>& replicas,
+                    std::string& targets) {
+  for (int r = 0; r < count; ++r) {
+    metrics_ports.push_back(free_port());
+    replicas.push_back(std::make_unique<ServerProcess>(std::vector<std::string>{
+        "--address", "127.0.0.1:0", "--metrics-address", "127.0.0.1:" + std::to_string(metrics_ports.back()),
+        "--threads", "1", "--log-level", "error"}));
+    ASSERT_FALSE(replicas.back()->target().empty());
+    targets += (targets.empty() ? "" : ",") + replicas.back()->target();
+  }
+}
+
+// Calls ListModels until every replica has answered one (round_robin spreads only over READY
+// subchannels, so on a loaded machine a replica still connecting would get no calls), at most 30 s.
+void wait_until_each_replica_answered(Client& client, const std::vector<int>& metrics_ports) {
+  const auto connect_deadline = Clock::now() + std::chrono::seconds(30);
+  for (bool all = false; !all && Clock::now() < connect_deadline;) {
+    client.list_models();
+    all = true;
+    for (int port : metrics_ports) all = all && answered_list_models(port) > 0;
+  }
+}
+
 // Scale-out on loopback with the C++ client: three replicas behind one round_robin channel
 // (a target list), 300 candidates in chunks, one replica SIGKILLed mid-batch. Every candidate
 // gets exactly one result, the one a single replica computes, and every replica served some.
@@ -490,26 +515,14 @@ TEST(ClientScaleOut, BatchSurvivesAReplicaKilledMidBatch) {
   std::vector<int> metrics_ports;
   std::vector<std::unique_ptr<ServerProcess>> replicas;
   std::string targets;
-  for (int r = 0; r < 3; ++r) {
-    metrics_ports.push_back(free_port());
-    replicas.push_back(std::make_unique<ServerProcess>(std::vector<std::string>{
-        "--address", "127.0.0.1:0", "--metrics-address", "127.0.0.1:" + std::to_string(metrics_ports.back()),
-        "--threads", "1", "--log-level", "error"}));
-    ASSERT_FALSE(replicas.back()->target().empty());
-    targets += (targets.empty() ? "" : ",") + replicas.back()->target();
-  }
+  ASSERT_NO_FATAL_FAILURE(start_replicas(3, metrics_ports, replicas, targets));
   ClientOptions options;
   options.target = targets;
   options.connect_timeout = std::chrono::seconds(20);
   Client client(options);
   // Every subchannel connected: round_robin spreads only over READY ones, so on a loaded machine
   // a replica still connecting would get none of the batch. Call until each has answered one.
-  const auto connect_deadline = Clock::now() + std::chrono::seconds(30);
-  for (bool all = false; !all && Clock::now() < connect_deadline;) {
-    client.list_models();
-    all = true;
-    for (int port : metrics_ports) all = all && answered_list_models(port) > 0;
-  }
+  wait_until_each_replica_answered(client, metrics_ports);
   for (int port : metrics_ports) ASSERT_GT(answered_list_models(port), 0) << "replica with metrics port " << port << " never answered";
   v1::RegisterObjectRequest box;
   box.mutable_primitive()->mutable_box()->mutable_size()->set_x(0.06);
@@ -586,25 +599,13 @@ TEST(ClientScaleOut, SequentialCallsReachEveryReplicaAfterOneRegistration) {
   std::vector<int> metrics_ports;
   std::vector<std::unique_ptr<ServerProcess>> replicas;
   std::string targets;
-  for (int r = 0; r < 3; ++r) {
-    metrics_ports.push_back(free_port());
-    replicas.push_back(std::make_unique<ServerProcess>(std::vector<std::string>{
-        "--address", "127.0.0.1:0", "--metrics-address", "127.0.0.1:" + std::to_string(metrics_ports.back()),
-        "--threads", "1", "--log-level", "error"}));
-    ASSERT_FALSE(replicas.back()->target().empty());
-    targets += (targets.empty() ? "" : ",") + replicas.back()->target();
-  }
+  ASSERT_NO_FATAL_FAILURE(start_replicas(3, metrics_ports, replicas, targets));
   const std::string dead = "127.0.0.1:" + std::to_string(free_port());  // nothing listens there
   ClientOptions options;
   options.target = targets + "," + dead;
   options.connect_timeout = std::chrono::seconds(20);
   Client client(options);
-  const auto connect_deadline = Clock::now() + std::chrono::seconds(30);
-  for (bool all = false; !all && Clock::now() < connect_deadline;) {
-    client.list_models();
-    all = true;
-    for (int port : metrics_ports) all = all && answered_list_models(port) > 0;
-  }
+  wait_until_each_replica_answered(client, metrics_ports);
   v1::RegisterObjectRequest box;
   box.mutable_primitive()->mutable_box()->mutable_size()->set_x(0.06);
   box.mutable_primitive()->mutable_box()->mutable_size()->set_y(0.06);
