@@ -34,7 +34,11 @@ class ReregistrationTest(unittest.TestCase):
     def served(self):
         return [r.refined_candidates() for r in self.replicas]
 
-    def check_every_replica_has(self, object_id):
+    def check_every_replica_served_and_has(self, before, object_id):
+        """Every replica refined more than `before` (self.served() earlier) and holds the object."""
+        after = self.served()
+        for address, b, a in zip(self.target, before, after):
+            self.assertGreater(a, b, f"replica {address} never served: {before} -> {after}")
         for replica in self.replicas:
             with fc.Client(replica.address) as direct:
                 self.assertEqual(direct.object(object_id).id, object_id, replica.address)
@@ -61,10 +65,7 @@ class ReregistrationTest(unittest.TestCase):
             for i in range(CALLS):
                 result = client.refine(robot, box, robot.nominal_q, options=FAST)
                 self.assertEqual(len(result), 1, f"call {i}")
-        after = self.served()
-        for address, b, a in zip(self.target, before, after):
-            self.assertGreater(a, b, f"replica {address} never served the box: {before} -> {after}")
-        self.check_every_replica_has(box.id)
+        self.check_every_replica_served_and_has(before, box.id)
 
     def test_async_client_registers_on_every_replica_too(self):
         before = self.served()
@@ -81,10 +82,7 @@ class ReregistrationTest(unittest.TestCase):
                 return sphere
 
         sphere = asyncio.run(run())
-        after = self.served()
-        for address, b, a in zip(self.target, before, after):
-            self.assertGreater(a, b, f"replica {address} never served: {before} -> {after}")
-        self.check_every_replica_has(sphere.id)
+        self.check_every_replica_served_and_has(before, sphere.id)
 
     def test_async_streams_restart_after_registering_on_every_replica(self):
         before = self.served()
@@ -107,10 +105,7 @@ class ReregistrationTest(unittest.TestCase):
                 return capsule
 
         capsule = asyncio.run(run())
-        after = self.served()
-        for address, b, a in zip(self.target, before, after):
-            self.assertGreater(a, b, f"replica {address} never served: {before} -> {after}")
-        self.check_every_replica_has(capsule.id)
+        self.check_every_replica_served_and_has(before, capsule.id)
 
     def test_no_live_replica_raises_the_registration_failure(self):
         dead_only = [f"127.0.0.1:{free_port()}", f"127.0.0.1:{free_port()}"]

@@ -506,6 +506,25 @@ void wait_until_each_replica_answered(Client& client, const std::vector<int>& me
   }
 }
 
+// Registers a 6 x 6 x 10 cm box through `client` (one replica gets it) and returns a Refine
+// request of `count` allegro_rh candidates sampled on it (seed 5).
+v1::RefineRequest register_box_and_sample(Client& client, int count, const v1::RefineOptions& options) {
+  v1::RegisterObjectRequest box;
+  box.mutable_primitive()->mutable_box()->mutable_size()->set_x(0.06);
+  box.mutable_primitive()->mutable_box()->mutable_size()->set_y(0.06);
+  box.mutable_primitive()->mutable_box()->mutable_size()->set_z(0.1);
+  v1::RefineRequest request;
+  request.set_robot_id("allegro_rh");
+  request.set_object_id(client.register_object(box));
+  *request.mutable_options() = options;
+  const RobotModelPtr robot = load_builtin_robot("allegro_rh");
+  for (v1::Candidate& candidate :
+       sampled_candidates(robot, ObjectModel::from_primitive(Primitive::box(Eigen::Vector3d(0.06, 0.06, 0.1))), count, 5)) {
+    *request.add_candidates() = std::move(candidate);
+  }
+  return request;
+}
+
 // Scale-out on loopback with the C++ client: three replicas behind one round_robin channel
 // (a target list), 300 candidates in chunks, one replica SIGKILLed mid-batch. Every candidate
 // gets exactly one result, the one a single replica computes, and every replica served some.
@@ -524,22 +543,8 @@ TEST(ClientScaleOut, BatchSurvivesAReplicaKilledMidBatch) {
   // a replica still connecting would get none of the batch. Call until each has answered one.
   wait_until_each_replica_answered(client, metrics_ports);
   for (int port : metrics_ports) ASSERT_GT(answered_list_models(port), 0) << "replica with metrics port " << port << " never answered";
-  v1::RegisterObjectRequest box;
-  box.mutable_primitive()->mutable_box()->mutable_size()->set_x(0.06);
-  box.mutable_primitive()->mutable_box()->mutable_size()->set_y(0.06);
-  box.mutable_primitive()->mutable_box()->mutable_size()->set_z(0.1);
   // Reaches one replica: the others answer NOT_FOUND and the client registers it again there.
-  const std::string box_id = client.register_object(box);
-
-  const RobotModelPtr robot = load_builtin_robot("allegro_rh");
-  v1::RefineRequest request;
-  request.set_robot_id("allegro_rh");
-  request.set_object_id(box_id);
-  *request.mutable_options() = fast_options(3, 25);
-  for (v1::Candidate& candidate :
-       sampled_candidates(robot, ObjectModel::from_primitive(Primitive::box(Eigen::Vector3d(0.06, 0.06, 0.1))), kCandidates, 5)) {
-    *request.add_candidates() = std::move(candidate);
-  }
+  const v1::RefineRequest request = register_box_and_sample(client, kCandidates, fast_options(3, 25));
 
   std::vector<v1::GraspResult> results;
   std::exception_ptr error;
@@ -606,21 +611,7 @@ TEST(ClientScaleOut, SequentialCallsReachEveryReplicaAfterOneRegistration) {
   options.connect_timeout = std::chrono::seconds(20);
   Client client(options);
   wait_until_each_replica_answered(client, metrics_ports);
-  v1::RegisterObjectRequest box;
-  box.mutable_primitive()->mutable_box()->mutable_size()->set_x(0.06);
-  box.mutable_primitive()->mutable_box()->mutable_size()->set_y(0.06);
-  box.mutable_primitive()->mutable_box()->mutable_size()->set_z(0.1);
-  const std::string box_id = client.register_object(box);
-
-  const RobotModelPtr robot = load_builtin_robot("allegro_rh");
-  v1::RefineRequest request;
-  request.set_robot_id("allegro_rh");
-  request.set_object_id(box_id);
-  *request.mutable_options() = fast_options(1, 10);
-  for (v1::Candidate& candidate :
-       sampled_candidates(robot, ObjectModel::from_primitive(Primitive::box(Eigen::Vector3d(0.06, 0.06, 0.1))), 1, 5)) {
-    *request.add_candidates() = std::move(candidate);
-  }
+  const v1::RefineRequest request = register_box_and_sample(client, 1, fast_options(1, 10));
   // Nine calls: round_robin gives each live replica three first attempts.
   for (int call = 0; call < 9; ++call) ASSERT_EQ(client.refine(request).size(), 1u) << "call " << call;
   for (std::size_t r = 0; r < replicas.size(); ++r) {
@@ -630,7 +621,7 @@ TEST(ClientScaleOut, SequentialCallsReachEveryReplicaAfterOneRegistration) {
     Client direct(one);
     const v1::ListModelsResponse models = direct.list_models();
     bool has_box = false;
-    for (const v1::ObjectInfo& object : models.objects()) has_box = has_box || object.object_id() == box_id;
+    for (const v1::ObjectInfo& object : models.objects()) has_box = has_box || object.object_id() == request.object_id();
     EXPECT_TRUE(has_box) << "replica " << r << " lacks the object";
   }
   // With no call in flight a replica exits at once after SIGTERM (drain period 0 here), though
