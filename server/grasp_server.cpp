@@ -93,13 +93,16 @@ GraspServer::GraspServer(ServerConfig config, std::shared_ptr<CandidateSolver> s
     return alive && alive->reclaim_memory();
   });
   pool_ = std::make_shared<WorkerPool>(config_.threads, config_.queue_limit);
+  renders_ = std::make_shared<ConcurrencyLimit>(config_.max_renders);
   metrics_ = std::make_shared<ServerMetrics>();
-  metrics_->set_runtime_sampler([this, registry = registry_, pool = pool_] {
+  metrics_->set_runtime_sampler([this, registry = registry_, pool = pool_, renders = renders_] {
     RuntimeSnapshot snapshot;
     snapshot.queue_depth = pool->queued();
     snapshot.queue_limit = pool->queue_limit();
     snapshot.workers = pool->num_threads();
     snapshot.workers_busy = pool->busy();
+    snapshot.renders_in_flight = renders->in_flight();
+    snapshot.render_limit = renders->limit();
     const ModelRegistry::Stats stats = registry->stats();
     snapshot.robots_cached = registry->robots().size();
     snapshot.objects_cached = registry->objects().size();
@@ -151,6 +154,7 @@ void GraspServer::start() {
   context.solver = solver_;
   context.metrics = metrics_;
   context.logger = logger_;
+  context.renders = renders_;
   service_ = std::make_unique<GraspService>(std::move(context));
 
   // Both are process-wide switches of gRPC that only affect servers built afterwards.

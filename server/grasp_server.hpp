@@ -16,6 +16,7 @@
 #include <spdlog/logger.h>
 
 #include "candidate_solver.hpp"
+#include "concurrency_limit.hpp"
 #include "model_registry.hpp"
 #include "server_config.hpp"
 #include "server_metrics.hpp"
@@ -92,6 +93,7 @@ class GraspServer {
   std::shared_ptr<spdlog::logger> logger_;
   std::shared_ptr<ModelRegistry> registry_;
   std::shared_ptr<WorkerPool> pool_;
+  std::shared_ptr<ConcurrencyLimit> renders_;  // Render calls in flight (--max-renders)
   std::shared_ptr<CandidateSolver> solver_;
   std::shared_ptr<ServerMetrics> metrics_;
   std::unique_ptr<GraspService> service_;

@@ -158,6 +158,7 @@ struct GraspService::PreparedRequest {
 GraspService::GraspService(ServiceContext context)
     : ctx_(std::move(context)) {
   if (ctx_.stream_window == 0) ctx_.stream_window = 4 * ctx_.pool->num_threads();
+  if (!ctx_.renders) ctx_.renders = std::make_shared<ConcurrencyLimit>(1);
 }
 
 template <typename Body>
@@ -216,7 +217,7 @@ grpc::Status GraspService::handle(const char* method, grpc::ServerContext* conte
   // google.rpc.BadRequest / RetryInfo in grpc-status-details-bin (message text unchanged).
   status = with_error_details(status);
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  const char* code = status_code_name(status.error_code());
+  const std::string code = status_code_name(status.error_code());
   ctx_.metrics->record_request(method, code, seconds);
   const auto level = status.ok() ? spdlog::level::info
                      : status.error_code() == grpc::StatusCode::INTERNAL ? spdlog::level::err
@@ -546,6 +547,16 @@ grpc::Status GraspService::Render(grpc::ServerContext* context, const v1::Render
       return grpc::Status(grpc::StatusCode::UNIMPLEMENTED,
                           "render: this server was built without MuJoCo and OSMesa offscreen rendering "
                           "(no pictures); `frogger render` draws a saved grasp where they are installed");
+    }
+    // Drawn one at a time (one GL context): a render beyond the limit is refused at once rather
+    // than holding a worker that waits for the context.
+    const std::optional<ConcurrencyLimit::Permit> permit = ctx_.renders->try_acquire();
+    if (!permit) {
+      return frogger::server::resource_exhausted(
+          "render: " + std::to_string(ctx_.renders->limit()) +
+              " picture(s) already being drawn (frogger-server --max-renders " +
+              std::to_string(ctx_.renders->limit()) + "); retry later",
+          true);
     }
     auto simulation = std::make_shared<SimulationRequest>();  // default options: the squeeze's
     simulation->object_id = prepared.object.id;

@@ -15,6 +15,7 @@
 #include <spdlog/logger.h>
 
 #include "candidate_solver.hpp"
+#include "concurrency_limit.hpp"
 #include "frogger/v1/frogger.grpc.pb.h"
 #include "model_registry.hpp"
 #include "outcome_queue.hpp"
@@ -31,6 +32,8 @@ struct ServiceContext {
   std::shared_ptr<spdlog::logger> logger;
   /// Most unanswered candidates a RefineStream reads ahead; 0: 4 × worker threads.
   std::size_t stream_window = 0;
+  /// Render calls in flight (ServerConfig::max_renders); null: one at a time.
+  std::shared_ptr<ConcurrencyLimit> renders;
 };
 
 class GraspService final : public frogger::v1::GraspService::Service {

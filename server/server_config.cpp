@@ -71,6 +71,8 @@ void apply_config_json(const std::string& json_text, const std::string& source,
       config.max_message_mb = json_size(value, where);
     } else if (key == "queue-limit") {
       config.queue_limit = json_size(value, where);
+    } else if (key == "max-renders") {
+      config.max_renders = json_size(value, where);
     } else if (key == "log-level") {
       config.log_level = json_string(value, where);
     } else if (key == "tls-cert") {
@@ -98,7 +100,7 @@ void apply_config_json(const std::string& json_text, const std::string& source,
       config.drain_timeout_s = value.get<double>();
     } else {
       throw InputError(where + ": unknown setting (known: address, threads, cache-mb, "
-                       "max-message-mb, queue-limit, log-level, tls-cert, tls-key, auth-token, "
+                       "max-message-mb, queue-limit, max-renders, log-level, tls-cert, tls-key, auth-token, "
                        "metrics-token, metrics-address, preload-builtins, drain-seconds, "
                        "drain-timeout, max-rpc-threads, max-concurrent-streams)");
     }
@@ -128,6 +130,9 @@ void validate_server_config(const ServerConfig& config) {
   if (config.metrics_address != "off") split_host_port(config.metrics_address, "metrics-address");
   require(config.threads >= 1, "threads: must be at least 1");
   require(config.queue_limit >= 1, "queue-limit: must be at least 1");
+  require(config.max_renders >= 1 && config.max_renders <= config.threads,
+          "max-renders: must be in [1, threads] (got " + std::to_string(config.max_renders) + " with threads " +
+              std::to_string(config.threads) + ")");
   require(config.max_message_mb >= 1 && config.max_message_mb <= 2047,
           "max-message-mb: must be in [1, 2047] (gRPC limits messages to 2 GiB)");
   require(std::find(kLogLevels.begin(), kLogLevels.end(), config.log_level) != kLogLevels.end(),
@@ -188,6 +193,10 @@ CommandLineResult parse_command_line(int argc, const char* const* argv,
   add(app.add_option("--queue-limit", cli.queue_limit,
                      "most candidates waiting for a worker; more gives RESOURCE_EXHAUSTED"),
       [&](ServerConfig& c) { c.queue_limit = cli.queue_limit; });
+  add(app.add_option("--max-renders", cli.max_renders,
+                     "most Render calls in flight (pictures are drawn one at a time); more get "
+                     "RESOURCE_EXHAUSTED with a retry delay"),
+      [&](ServerConfig& c) { c.max_renders = cli.max_renders; });
   add(app.add_option("--log-level", cli.log_level,
                      "trace, debug, info, warn, error, critical or off"),
       [&](ServerConfig& c) { c.log_level = cli.log_level; });

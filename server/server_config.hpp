@@ -21,6 +21,10 @@ struct ServerConfig {
   std::size_t max_message_mb = 64;
   /// Most candidates waiting for a worker; beyond it a request gets RESOURCE_EXHAUSTED.
   std::size_t queue_limit = 4096;
+  /// Most Render calls in flight at once (≥ 1); more are answered RESOURCE_EXHAUSTED with a
+  /// retry delay. Pictures are drawn one at a time (one offscreen GL context), so renders beyond
+  /// the one being drawn would only hold workers that refine requests need.
+  std::size_t max_renders = 1;
   /// spdlog level: trace, debug, info, warn, error, critical, off.
   std::string log_level = "info";
   /// PEM certificate chain and private key files; both set: TLS, both empty: plaintext.

@@ -103,6 +103,10 @@ std::string ServerMetrics::render_prometheus() const {
   write_scalar(out, "frogger_workers", "gauge", "Worker threads.", runtime.workers);
   write_scalar(out, "frogger_workers_busy", "gauge", "Worker threads running a candidate.",
                runtime.workers_busy);
+  write_scalar(out, "frogger_renders_in_flight", "gauge", "Render calls being drawn or queued.",
+               runtime.renders_in_flight);
+  write_scalar(out, "frogger_render_limit", "gauge", "Most Render calls in flight (--max-renders).",
+               runtime.render_limit);
   out << "# HELP frogger_models_cached Models in the cache by kind.\n"
       << "# TYPE frogger_models_cached gauge\n"
       << "frogger_models_cached{kind=\"robot\"} " << runtime.robots_cached << '\n'

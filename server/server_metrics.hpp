@@ -21,6 +21,8 @@ struct RuntimeSnapshot {
   std::uint64_t queue_limit = 0;
   std::uint64_t workers = 0;
   std::uint64_t workers_busy = 0;
+  std::uint64_t renders_in_flight = 0;  ///< Render calls holding a permit (--max-renders)
+  std::uint64_t render_limit = 0;
   std::uint64_t robots_cached = 0;
   std::uint64_t objects_cached = 0;
   std::uint64_t cache_bytes = 0;         ///< registered (evictable) models, estimated

@@ -64,11 +64,13 @@ TEST(ServerConfig, ServingSettingsHaveKubernetesDefaultsAndAreValidated) {
   const ServerConfig defaults = std::get<ServerConfig>(parse({}));
   EXPECT_EQ(defaults.drain_seconds, 5.0);
   EXPECT_EQ(defaults.drain_timeout_s, 20.0);
+  EXPECT_EQ(defaults.max_renders, 1u);  // one GL context: pictures are drawn one at a time
   EXPECT_LT(defaults.drain_seconds + defaults.drain_timeout_s, 30.0);  // k8s default grace
   EXPECT_TRUE(defaults.metrics_token.empty());
   const ServerConfig given = std::get<ServerConfig>(
       parse({"--drain-seconds", "2.5", "--max-rpc-threads", "32", "--max-concurrent-streams", "8",
-             "--metrics-token", "m"}));
+             "--metrics-token", "m", "--threads", "4", "--max-renders", "2"}));
+  EXPECT_EQ(given.max_renders, 2u);
   EXPECT_EQ(given.drain_seconds, 2.5);
   EXPECT_EQ(given.max_rpc_threads, 32u);
   EXPECT_EQ(given.max_concurrent_streams, 8u);
@@ -80,9 +82,11 @@ TEST(ServerConfig, ServingSettingsHaveKubernetesDefaultsAndAreValidated) {
            {{"--drain-seconds", "-1"}, "drain-seconds"},
            {{"--drain-seconds", "1e300"}, "drain-seconds"},
            {{"--max-rpc-threads", "2"}, "max-rpc-threads"},
-           {{"--max-concurrent-streams", "0"}, "max-concurrent-streams"}}) {
+           {{"--max-concurrent-streams", "0"}, "max-concurrent-streams"},
+           {{"--max-renders", "0"}, "max-renders"},
+           {{"--threads", "2", "--max-renders", "3"}, "max-renders"}}) {
     const auto result = parse(args);
-    ASSERT_TRUE(std::holds_alternative<CommandLineExit>(result)) << args[0] << " " << args[1];
+    ASSERT_TRUE(std::holds_alternative<CommandLineExit>(result)) << args.front() << " " << args.back();
     EXPECT_EQ(std::get<CommandLineExit>(result).exit_code, 2);
     EXPECT_NE(std::get<CommandLineExit>(result).text.find(field), std::string::npos)
         << std::get<CommandLineExit>(result).text;

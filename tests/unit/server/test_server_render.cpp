@@ -8,7 +8,10 @@
 #include <chrono>
 #include <cstdint>
 #include <limits>
+#include <mutex>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "frogger/client/client.hpp"
 #include "server_process.hpp"
@@ -134,6 +137,56 @@ TEST_F(ServerRender, BadInputIsRefusedNamingTheFieldOnEveryBuild) {
   EXPECT_EQ(refused(client, r).code(), grpc::StatusCode::NOT_FOUND);
   // The server still serves.
   EXPECT_TRUE(client.healthy());
+}
+
+// --max-renders (default 1): pictures are drawn one at a time, so a render that finds another
+// in flight is refused at once with a retry delay instead of holding a worker; once the first is
+// done the next one is drawn.
+TEST_F(ServerRender, RendersBeyondTheLimitAreRefusedWithARetryDelay) {
+  Client client(options());
+  v1::RenderRequest r = request(client);
+  r.set_view_width(320);
+  r.set_view_height(240);
+  if (!kCanRender) {
+    EXPECT_EQ(refused(client, r).code(), grpc::StatusCode::UNIMPLEMENTED);  // before any limit
+    return;
+  }
+  // Three clients render at once until each has its picture; a refused one waits the delay the
+  // server asked for, as a client should. With one permit, all but one of the first three are
+  // refused (they arrive within milliseconds of each other; a picture takes a few hundred).
+  std::mutex mutex;
+  int drawn = 0;
+  std::vector<std::string> refusals;
+  std::vector<std::string> other_errors;
+  std::vector<std::thread> clients;
+  for (int c = 0; c < 3; ++c) {
+    clients.emplace_back([&] {
+      Client own(options());
+      for (int attempt = 0; attempt < 40; ++attempt) {
+        try {
+          own.render(r);
+          const std::lock_guard<std::mutex> lock(mutex);
+          ++drawn;
+          return;
+        } catch (const ClientError& error) {
+          const std::lock_guard<std::mutex> lock(mutex);
+          if (error.code() != grpc::StatusCode::RESOURCE_EXHAUSTED || !error.retry_delay()) {
+            other_errors.push_back(error.what());
+            return;
+          }
+          refusals.push_back(error.server_message());
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      }
+    });
+  }
+  for (std::thread& thread : clients) thread.join();
+  EXPECT_TRUE(other_errors.empty()) << other_errors.front();
+  EXPECT_EQ(drawn, 3) << "a refused render never got its turn";
+  ASSERT_FALSE(refusals.empty()) << "three renders at once were all drawn: the limit did not apply";
+  EXPECT_NE(refusals.front().find("--max-renders 1"), std::string::npos) << refusals.front();
+  // Every permit was given back: a render alone is drawn at once.
+  EXPECT_GT(client.render(r).png().size(), 33u);
 }
 
 }  // namespace
