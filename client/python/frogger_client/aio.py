@@ -24,7 +24,8 @@ from ._inputs import OptionsLike, PoseLike, SimulationLike, batch_rows, candidat
 from ._progress import OnResult, Progress
 from ._proto import pb
 from .channel import Target, make_aio_channel
-from .client import DEFAULT_CHUNK_SIZE, ClientCore, ModelRef, renumbered
+from .client import (DEFAULT_CHUNK_SIZE, RENDER_ATTEMPTS, ClientCore, ModelRef, render_retry_delay,
+                     renumbered)
 from .errors import BatchError, FroggerError, status_code_from_number
 from .models import (GraspObject, Robot, object_request_from_mesh, object_request_from_primitive,
                      robot_request_from_files)
@@ -131,7 +132,18 @@ class AsyncClient(ClientCore):
         """See Client.render."""
         request = self._render_request(robot, obj, grasp, object_pose, options, width, height,
                                        columns, squeezed)
-        return Picture.from_message(await self._with_models(self._stub.Render, request, timeout))
+        deadline = self._deadline(timeout)
+        for attempt in range(1, RENDER_ATTEMPTS + 1):
+            rpc_timeout = timeout if deadline.auto else deadline.for_rpc(0)
+            try:
+                return Picture.from_message(await self._with_models(self._stub.Render, request,
+                                                                    rpc_timeout))
+            except FroggerError as error:
+                delay = render_retry_delay(error, attempt)
+                if delay is None:
+                    raise
+            await asyncio.sleep(delay)
+        raise AssertionError("unreachable")  # render_retry_delay gives None on the last attempt
 
     async def robot(self, robot: ModelRef, *, timeout=AUTO) -> Robot:
         robot_id = robot if isinstance(robot, str) else robot.id

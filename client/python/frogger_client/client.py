@@ -33,6 +33,20 @@ ModelRef = Union[str, Robot, GraspObject]
 DEFAULT_CHUNK_SIZE = 256
 
 
+#: Render calls a server refuses because it is drawing other pictures (RESOURCE_EXHAUSTED with
+#: a retry delay: frogger-server --max-renders) are sent again after the delay, at most this often.
+RENDER_ATTEMPTS = 60
+
+
+def render_retry_delay(error: FroggerError, attempt: int) -> Optional[float]:
+    """Seconds to wait before sending a refused Render again, or None to give up (any other
+    error, a RESOURCE_EXHAUSTED without a retry delay, or the last attempt)."""
+    if (error.code != grpc.StatusCode.RESOURCE_EXHAUSTED or error.retry_delay is None
+            or attempt >= RENDER_ATTEMPTS):
+        return None
+    return min(max(error.retry_delay, 0.05), 5.0)
+
+
 def model_id(model: ModelRef) -> str:
     return model if isinstance(model, str) else model.id
 
@@ -431,7 +445,18 @@ class Client(ClientCore):
         server built without MuJoCo and OSMesa."""
         request = self._render_request(robot, obj, grasp, object_pose, options, width, height,
                                        columns, squeezed)
-        return Picture.from_message(self._with_models(self._stub.Render, request, timeout))
+        deadline = self._deadline(timeout)
+        for attempt in range(1, RENDER_ATTEMPTS + 1):
+            rpc_timeout = timeout if deadline.auto else deadline.for_rpc(0)
+            try:
+                return Picture.from_message(self._with_models(self._stub.Render, request,
+                                                              rpc_timeout))
+            except FroggerError as error:
+                delay = render_retry_delay(error, attempt)
+                if delay is None:
+                    raise
+            time.sleep(delay)
+        raise AssertionError("unreachable")  # render_retry_delay gives None on the last attempt
 
     def _reregister(self, robot_id: str, object_id: str) -> bool:
         """Sends the registrations this client made for the two ids again, to EVERY replica the

@@ -20,6 +20,28 @@ from frogger_test_support import main
 NQ = 3
 
 
+def _varint(value: int) -> bytes:
+    out = bytearray()
+    while True:
+        byte = value & 0x7F
+        value >>= 7
+        out.append(byte | (0x80 if value else 0))
+        if not value:
+            return bytes(out)
+
+
+def _field(number: int, payload: bytes) -> bytes:  # length-delimited
+    return _varint(number << 3 | 2) + _varint(len(payload)) + payload
+
+
+def retry_info_status(code: int, message: str, delay_s: float) -> bytes:
+    """A serialized google.rpc.Status carrying a google.rpc.RetryInfo of `delay_s`."""
+    duration = _varint(2 << 3) + _varint(int(round(delay_s * 1e9)))  # Duration.nanos
+    retry_info = _field(1, duration)
+    any_detail = _field(1, b"type.googleapis.com/google.rpc.RetryInfo") + _field(2, retry_info)
+    return _varint(1 << 3) + _varint(code) + _field(2, message.encode()) + _field(3, any_detail)
+
+
 class FakeGraspService(pb_grpc.GraspServiceServicer):
     """Knows the objects registered with it; answers NOT_FOUND for the others."""
 
@@ -33,6 +55,23 @@ class FakeGraspService(pb_grpc.GraspServiceServicer):
         self.fail_next_refines = 0  # answer this many Refine calls with UNAVAILABLE
         self.refine_sizes = []  # candidates per Refine call, in arrival order
         self.queue_limit = None  # a Refine of more candidates: RESOURCE_EXHAUSTED, no RetryInfo
+        self.render_calls = 0
+        self.busy_renders = 0  # refuse this many Render calls as busy (with a retry delay)
+
+    def Render(self, request, context):
+        with self.lock:
+            self.render_calls += 1
+        if request.object_id not in self.objects:
+            context.abort(grpc.StatusCode.NOT_FOUND, f"object_id '{request.object_id}' unknown")
+        with self.lock:
+            busy = self.busy_renders > 0
+            if busy:
+                self.busy_renders -= 1
+        if busy:  # as frogger-server --max-renders: RESOURCE_EXHAUSTED with a RetryInfo
+            context.set_trailing_metadata((("grpc-status-details-bin",
+                                            retry_info_status(8, "render: busy", 0.05)),))
+            context.abort(grpc.StatusCode.RESOURCE_EXHAUSTED, "render: busy")
+        return pb.RenderResponse(png=b"\x89PNG fake", width=1, height=1)
 
     def GetRobot(self, request, context):
         return pb.RobotInfo(robot_id=request.robot_id,
@@ -106,6 +145,18 @@ class FakeServerTest(unittest.TestCase):
     def tearDown(self):
         self.client.close()
         self.server.stop(grace=None)
+
+    def test_render_refused_as_busy_is_sent_again_after_the_delay(self):
+        self.service.busy_renders = 2
+        picture = self.client.render("r", "sphere", np.zeros(NQ))
+        self.assertEqual(picture.png, b"\x89PNG fake")
+        self.assertEqual(self.service.render_calls, 3)
+        # Any other refusal is not retried.
+        self.service.busy_renders = 0
+        with self.assertRaises(fc.FroggerError) as raised:
+            self.client.render("r", "unknown-object", np.zeros(NQ))
+        self.assertEqual(raised.exception.code, grpc.StatusCode.NOT_FOUND)
+        self.assertEqual(self.service.render_calls, 4)
 
     def test_chunks_are_reassembled_in_order(self):
         results = self.client.refine("r", "sphere", self.candidates, chunk_size=3,
