@@ -49,7 +49,7 @@ add_library(frogger_proto STATIC ${frogger_proto_sources} ${frogger_rpc_status_s
 target_include_directories(frogger_proto SYSTEM PUBLIC $<BUILD_INTERFACE:${frogger_proto_out}>
                                                         $<INSTALL_INTERFACE:include>)
 target_include_directories(frogger_proto PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
-target_link_libraries(frogger_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
+target_link_libraries(frogger_proto PUBLIC protobuf::libprotobuf gRPC::grpc++ PRIVATE absl::status)
 set_target_properties(frogger_proto PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The generated headers ship with the C++ client package (client/lib exports the target).

@@ -28,7 +28,8 @@ foreach(name health_check reflection_subset)
 endforeach()
 
 frogger_add_test(test_server_infrastructure
-  SOURCES test_content_hash.cpp test_model_cache.cpp test_worker_pool.cpp test_server_config.cpp
+  SOURCES test_content_hash.cpp test_model_cache.cpp test_worker_pool.cpp test_server_config.cpp test_concurrency_limit.cpp
+          test_status_code_name.cpp
           test_server_metrics.cpp
   LIBS frogger_server_core
   LABELS unit)
@@ -137,11 +138,14 @@ if(TARGET frogger_client AND TARGET frogger)
     LIBS nlohmann_json::nlohmann_json
     LABELS integration)
   target_compile_definitions(test_cli_remote PRIVATE
-    FROGGER_SERVER_BINARY="$<TARGET_FILE:frogger-server>" FROGGER_CLI_BINARY="$<TARGET_FILE:frogger>")
+    FROGGER_SERVER_BINARY="$<TARGET_FILE:frogger-server>" FROGGER_CLI_BINARY="$<TARGET_FILE:frogger>"
+    FROGGER_ASSETS_DIR="${FROGGER_ASSETS_DIR}")
   target_include_directories(test_cli_remote PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   if(TARGET frogger_sim)
-    target_compile_definitions(test_cli_remote PRIVATE FROGGER_WITH_SIM=1
-      FROGGER_ASSETS_DIR="${FROGGER_ASSETS_DIR}")
+    target_compile_definitions(test_cli_remote PRIVATE FROGGER_WITH_SIM=1)
+  endif()
+  if(TARGET frogger_sim_render)
+    target_compile_definitions(test_cli_remote PRIVATE FROGGER_WITH_RENDER=1)
   endif()
   add_dependencies(test_cli_remote frogger-server frogger)
 endif()
