@@ -31,11 +31,12 @@ target_link_libraries(frogger PRIVATE frogger_cli_support frogger_robot CLI11::C
 # Remote mode (`health`, `--server` of refine/generate/evaluate, `remote-refine`): the gRPC client
 # library, when the server API is built.
 if(TARGET frogger_client)
-  target_sources(frogger PRIVATE health_command.cpp remote_connection.cpp remote_models.cpp
-                                 remote_refine_command.cpp)
+  target_sources(frogger PRIVATE health_command.cpp models_command.cpp register_command.cpp remote_connection.cpp
+                                 remote_models.cpp remote_refine_command.cpp)
   target_link_libraries(frogger PRIVATE frogger_client)
   target_compile_definitions(frogger PRIVATE FROGGER_REMOTE_MODE=1)
-  set_source_files_properties(health_command.cpp remote_connection.cpp remote_models.cpp remote_refine_command.cpp
+  set_source_files_properties(health_command.cpp models_command.cpp register_command.cpp remote_connection.cpp
+                              remote_models.cpp remote_refine_command.cpp
                               PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
 endif()
 # The physics check (`simulate`, `render`), when engine/sim is built (FROGGER_WITH_MUJOCO).
@@ -48,11 +49,14 @@ if(TARGET frogger_sim)
   target_compile_definitions(frogger PRIVATE FROGGER_WITH_SIM=1)
   set_source_files_properties(simulate_command.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
   if(TARGET frogger_sim_render)
-    target_sources(frogger PRIVATE render_command.cpp)
     target_link_libraries(frogger PRIVATE frogger_sim_render)
     target_compile_definitions(frogger PRIVATE FROGGER_WITH_RENDER=1)
-    set_source_files_properties(render_command.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
   endif()
+endif()
+# `render`: in-process with the offscreen renderer, and/or drawn by a server (--server).
+if(TARGET frogger_sim_render OR TARGET frogger_client)
+  target_sources(frogger PRIVATE render_command.cpp)
+  set_source_files_properties(render_command.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
 endif()
 # GCC 12 reports a false -Wnull-dereference inside CLI11's inlined string splitting (a
 # middle-end warning that system-header suppression does not catch); only main.cpp parses.

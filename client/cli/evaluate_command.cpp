@@ -77,19 +77,14 @@ std::vector<CheckedGrasp> evaluate_locally(const GraspSetting& setting, const Gr
 #ifdef FROGGER_REMOTE_MODE
 std::vector<CheckedGrasp> evaluate_remotely(const EvaluateCommandOptions& o, const GraspSetting& setting,
                                             const GraspFile& file, const std::string& robot_spec,
-                                            const std::string& object_spec, const std::string& method) {
+                                            const std::string& object_spec) {
   const RobotModel& robot = setting.scene->robot();
   Client client(client_options(o.connection));
   v1::EvaluateRequest request;
   request.set_robot_id(remote_robot_id(client, robot_spec));
   request.set_object_id(remote_object_id(client, object_spec, file.scale));
   fill_pose(setting.scene->X_WO(), request.mutable_object_pose());
-  request.mutable_options()->set_method(method == "wu" ? v1::METHOD_WU : v1::METHOD_FROGGER);
-  request.mutable_options()->set_table(setting.on_table);
-  if (file.edge_margin > 0.0) request.mutable_options()->set_edge_margin(file.edge_margin);
-  if (file.torque_reference == "origin") {
-    request.mutable_options()->set_torque_reference(v1::TORQUE_REFERENCE_OBJECT_ORIGIN);
-  }
+  fill_refine_options(setting.scene->options(), setting.on_table, request.mutable_options());
   for (const SavedGrasp& grasp : file.grasps) {
     const std::vector<double> q = canonical_q(robot, grasp.q, grasp.R_ref);
     request.add_grasps()->mutable_q()->mutable_values()->Assign(q.begin(), q.end());
@@ -134,13 +129,9 @@ int run_evaluate(const EvaluateCommandOptions& o) {
     const std::string method = o.method.empty() ? file.method : o.method;
     require(!robot_spec.empty(), "--robot: the grasp file names no robot; give one");
     require(!object_spec.empty(), "--object: the grasp file names no object; give one");
-    require(method == "frogger" || method == "wu", "--method: '" + method + "' is not a method (frogger, wu)");
+    const RefineOptions options = saved_refine_options(file, method);
     const RobotModelPtr robot = load_robot_spec(robot_spec, "--robot");
     const auto object = load_object_spec(object_spec, file.scale, "--object");
-    RefineOptions options;
-    options.method = method == "wu" ? RefineMethod::kWu : RefineMethod::kFrogger;
-    options.edge_margin = file.edge_margin;  // checked again as it was refined
-    options.torque_reference = parse_torque_reference(file.torque_reference, "options.torque_reference");
     const GraspSetting setting = make_grasp_setting(robot, object, options);
     for (const SavedGrasp& grasp : file.grasps) {
       require(grasp.q.size() == robot->nq(), o.grasp_file + ": grasp " + std::to_string(grasp.index) + " has " +
@@ -152,7 +143,7 @@ int run_evaluate(const EvaluateCommandOptions& o) {
     bool remote = false;
 #ifdef FROGGER_REMOTE_MODE
     remote = !o.connection.server.empty();
-    if (remote) checked = evaluate_remotely(o, setting, file, robot_spec, object_spec, method);
+    if (remote) checked = evaluate_remotely(o, setting, file, robot_spec, object_spec);
 #endif
     if (!remote) checked = evaluate_locally(setting, file);
     std::cout << "frogger evaluate: " << file.grasps.size() << " grasp(s) from " << o.grasp_file << ", robot "

@@ -117,4 +117,13 @@ GraspFile read_grasp_file(const std::string& path) {
   return parse_grasp_file(parse_json_text(text.str(), path), path);
 }
 
+RefineOptions saved_refine_options(const GraspFile& file, const std::string& method) {
+  require(method == "frogger" || method == "wu", "--method: '" + method + "' is not a method (frogger, wu)");
+  RefineOptions options;
+  options.method = method == "wu" ? RefineMethod::kWu : RefineMethod::kFrogger;
+  options.edge_margin = file.edge_margin;  // checked again as it was refined
+  options.torque_reference = parse_torque_reference(file.torque_reference, "options.torque_reference");
+  return options;
+}
+
 }  // namespace frogger::cli

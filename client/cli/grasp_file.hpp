@@ -10,6 +10,8 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "refine/refine_options.hpp"
+
 namespace frogger::cli {
 
 /// One saved grasp (also what `frogger simulate` / `render` read, see sim_support.hpp).
@@ -40,5 +42,9 @@ GraspFile parse_grasp_file(const nlohmann::json& document, const std::string& so
 
 /// Reads and parses the file at `path`.
 GraspFile read_grasp_file(const std::string& path);
+
+/// The options the file's grasps were refined with, to check or draw them as they were made:
+/// `method` ("frogger" or "wu"; InputError otherwise), the file's edge margin and torque reference.
+RefineOptions saved_refine_options(const GraspFile& file, const std::string& method);
 
 }  // namespace frogger::cli

@@ -6,13 +6,15 @@
 #include "refine_command.hpp"
 #ifdef FROGGER_REMOTE_MODE
 #include "health_command.hpp"
+#include "models_command.hpp"
+#include "register_command.hpp"
 #include "remote_refine_command.hpp"
 #endif
 #include "robots_command.hpp"
 #ifdef FROGGER_WITH_SIM
 #include "simulate_command.hpp"
 #endif
-#ifdef FROGGER_WITH_RENDER
+#if defined(FROGGER_WITH_RENDER) || defined(FROGGER_REMOTE_MODE)
 #include "render_command.hpp"
 #endif
 #include "usage_error.hpp"
@@ -27,11 +29,13 @@ int main(int argc, char** argv) {
 #ifdef FROGGER_WITH_SIM
   frogger::cli::add_simulate_command(app, exit_status);
 #endif
-#ifdef FROGGER_WITH_RENDER
+#if defined(FROGGER_WITH_RENDER) || defined(FROGGER_REMOTE_MODE)
   frogger::cli::add_render_command(app, exit_status);
 #endif
 #ifdef FROGGER_REMOTE_MODE
   frogger::cli::add_health_command(app, exit_status);
+  frogger::cli::add_models_command(app, exit_status);
+  frogger::cli::add_register_command(app, exit_status);
   frogger::cli::add_remote_refine_command(app, exit_status);
 #endif
   try {

@@ -165,11 +165,7 @@ int run_remote_refine(const RemoteRefineOptions& o) {
         o.urdf.empty() ? remote_robot_id(client, o.robot) : client.register_robot_files(o.urdf, o.hand);
     std::string object;
     if (from_cloud) {
-      std::vector<std::array<double, 3>> viewpoints;
-      for (const Eigen::Vector3d& v : parse_viewpoints(o.cloud)) viewpoints.push_back({v.x(), v.y(), v.z()});
-      v1::ReconstructionOptions reconstruction;
-      if (o.cloud.grid_resolution > 0) reconstruction.set_grid_resolution(static_cast<std::uint32_t>(o.cloud.grid_resolution));
-      object = client.register_point_cloud_file(o.cloud.path, o.scale, viewpoints, reconstruction);
+      object = remote_cloud_id(client, o.cloud, o.scale);
     } else {
       object = remote_object_id(client, o.object, o.scale);
     }

@@ -214,4 +214,78 @@ TEST_F(CliRemote, ServerAndInputErrorsHaveTheirExitStatus) {
   EXPECT_THAT(r.output, HasSubstr("server error"));
 }
 
+// Every RPC from the command line: register (RegisterRobot / RegisterObject) prints the id the
+// server gives, models lists (ListModels) and shows one model (GetRobot / GetObject), and render
+// --server has the server draw a saved grasp (Render) without MuJoCo in the client.
+TEST_F(CliRemote, RegisterModelsAndRenderReachTheirRpcs) {
+  ASSERT_FALSE(server_->target().empty());
+  const fs::path registered = temp_path("cli_remote_registered.json");
+  RunResult r = run("register --object box:0.05,0.04,0.03 --json " + registered.string() + server());
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  const std::string object_id = read_json(registered)["object_id"].get<std::string>();
+  EXPECT_THAT(object_id, ::testing::StartsWith("sha256:"));
+  EXPECT_THAT(r.output, HasSubstr("object " + object_id));
+  // Content-addressed: the same primitive again is the same id.
+  r = run("register --object box:0.05,0.04,0.03 --json " + registered.string() + server());
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  EXPECT_EQ(read_json(registered)["object_id"].get<std::string>(), object_id);
+
+  const fs::path urdf = fs::path(FROGGER_ASSETS_DIR) / "robots" / "allegro_rh" / "allegro_rh.urdf";
+  const fs::path hand = fs::path(FROGGER_ASSETS_DIR) / "robots" / "allegro_rh" / "allegro_rh.hand.json";
+  r = run("register --urdf " + urdf.string() + " --hand " + hand.string() + " --json " + registered.string() + server());
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  const std::string robot_id = read_json(registered)["robot_id"].get<std::string>();
+  EXPECT_EQ(read_json(registered)["robot"]["coordinate_names"].size(), 22u);
+
+  const fs::path listed = temp_path("cli_remote_models.json");
+  r = run("models --json " + listed.string() + server());
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr(object_id));
+  EXPECT_THAT(r.output, HasSubstr("allegro_rh"));
+  bool listed_object = false;
+  const nlohmann::json models = read_json(listed);
+  for (const auto& object : models["objects"]) listed_object |= object["object_id"] == object_id;
+  EXPECT_TRUE(listed_object);
+  r = run("models --object " + object_id + server());
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("\"object_id\": \"" + object_id + "\""));
+  r = run("models --robot " + robot_id + server());
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("base_rz"));
+  // Unknown ids and bad usage have their exit statuses.
+  r = run("models --object sha256:" + std::string(64, '0') + server());
+  EXPECT_EQ(r.exit_status, 1) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("NOT_FOUND"));
+  r = run("register" + server());
+  EXPECT_EQ(r.exit_status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("give exactly one"));
+
+  const fs::path refined = temp_path("cli_remote_render_refined.json");
+  r = run("refine --robot allegro_rh --object box --n 1 --seed 1 --json " + refined.string() + server());
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  const fs::path png = temp_path("cli_remote_render.png");
+  r = run("render " + refined.string() + " --png " + png.string() + " --width 64 --height 48 --columns 4" + server());
+#ifdef FROGGER_WITH_RENDER
+  ASSERT_EQ(r.exit_status, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("drawn by"));
+  std::string bytes(static_cast<std::size_t>(fs::file_size(png)), '\0');
+  std::ifstream(png, std::ios::binary).read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  ASSERT_GT(bytes.size(), 24u);
+  EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  // IHDR width: four views of 64 px in one row.
+  const auto byte = [&](std::size_t i) { return static_cast<unsigned>(static_cast<unsigned char>(bytes[i])); };
+  EXPECT_EQ((byte(16) << 24) | (byte(17) << 16) | (byte(18) << 8) | byte(19), 256u);
+#else
+  EXPECT_EQ(r.exit_status, 1) << r.output;  // the server answers UNIMPLEMENTED
+  EXPECT_THAT(r.output, HasSubstr("UNIMPLEMENTED"));
+#endif
+  r = run("render " + refined.string() + " --glb x.glb --png " + png.string() + server());
+  EXPECT_EQ(r.exit_status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("--glb"));
+  fs::remove(registered);
+  fs::remove(listed);
+  fs::remove(refined);
+  fs::remove(png);
+}
+
 }  // namespace
