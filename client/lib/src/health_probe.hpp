@@ -1,8 +1,7 @@
 #pragma once
-// The standard health check (grpc.health.v1.Health/Check) over a generic stub. Its two messages
-// are tiny (a string field 1; an enum field 1), so they are encoded here by hand: linking a
-// second copy of health.proto's descriptors into programs that have one already would abort
-// at start-up.
+// The standard health check (grpc.health.v1.Health/Check) over a generic stub, its messages
+// from health_wire.proto: the upstream field numbers in a private package, so that a program
+// that compiles grpc.health.v1 itself can link this client too.
 
 #include <chrono>
 #include <memory>

@@ -189,5 +189,19 @@ TEST_F(ServerRender, RendersBeyondTheLimitAreRefusedWithARetryDelay) {
   EXPECT_GT(client.render(r).png().size(), 33u);
 }
 
+// The client's health probe (health_wire.proto) speaks grpc.health.v1: the service name reaches
+// the server (an unknown one is NOT_FOUND, not the process's SERVING) and the status comes back.
+TEST_F(ServerRender, HealthProbeNamesTheService) {
+  Client client(options());
+  EXPECT_TRUE(client.healthy());
+  EXPECT_TRUE(client.healthy("frogger.v1.GraspService"));
+  try {
+    client.healthy("no.such.Service");
+    ADD_FAILURE() << "an unknown service was reported";
+  } catch (const ClientError& error) {
+    EXPECT_EQ(error.code(), grpc::StatusCode::NOT_FOUND) << error.what();
+  }
+}
+
 }  // namespace
 }  // namespace frogger
