@@ -19,7 +19,9 @@ add_library(frogger_object STATIC
   point_kd_tree.cpp
   point_neighbours.cpp
   point_normals.cpp
+  point_orientation.cpp
   point_outliers.cpp
+  point_visibility.cpp
   point_voxel_downsample.cpp
   point_winding_number.cpp
   surface_projection.cpp

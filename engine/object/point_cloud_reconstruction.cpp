@@ -14,6 +14,7 @@
 #include "object/point_denoise.hpp"
 #include "object/point_kd_tree.hpp"
 #include "object/point_normals.hpp"
+#include "object/point_orientation.hpp"
 #include "object/point_neighbours.hpp"
 #include "object/point_outliers.hpp"
 #include "object/point_voxel_downsample.hpp"
@@ -29,11 +30,12 @@ namespace {
 constexpr double kMaxCoordinate = 1.0e4;  // m, as for meshes
 constexpr double kMinExtent = 1.0e-3;     // m
 constexpr double kMaxExtent = 10.0;       // m
-constexpr int kCoarse = 8;
+constexpr int kCoarse = 8;  // fine cells per coarse cell of the evaluation grid (a power of 2)
 // Reweighting bandwidths of the denoising and of the final projection, in multiples of the
 // estimated noise (of the raw samples, of the denoised ones).
 constexpr double kDenoiseBandwidth = 2.0;
-constexpr double kProjectionBandwidth = 3.0;  // fine cells per coarse cell of the evaluation grid (a power of 2)
+constexpr double kProjectionBandwidth = 3.0;
+constexpr double kVisibilityBins = 2.0;  // voxels per z-buffer bin of the normals' orientation
 
 std::string millimetres(double metres) {
   std::ostringstream out;
@@ -324,13 +326,19 @@ TriangleMesh reconstruct_point_cloud(const PointCloud& cloud, const PointCloudOp
   if (normals.empty()) {
     report.normals_estimated = true;
     normals = estimate_pca_normals(points, neighbours);
-    if (!cloud.viewpoints.empty()) {
-      orient_toward_viewpoints(points, cloud.viewpoints, view_of_point, normals);
-    } else {
-      orient_by_propagation(points, neighbours, normals);
+    // Signed toward the cameras where they saw the point, propagated elsewhere
+    // (point_orientation.hpp); z-buffer bins of two voxels hold a few samples each.
+    const OrientationSummary orientation =
+        orient_normals(points, neighbours, cloud.viewpoints, view_of_point, kVisibilityBins * voxel,
+                       report.noise_estimate, normals);
+    if (orientation.virtual_cameras) {
       warnings.push_back(name +
-                         ": no normals and no viewpoints: normal signs were propagated from the topmost "
-                         "point; an inside-out result shows as large distances in the report");
+                         ": no normals and no viewpoints: normal signs were taken from 14 virtual cameras "
+                         "around the cloud and propagated; an inside-out result shows as large distances in the "
+                         "report");
+    }
+    if (orientation.confident == 0) {
+      warnings.push_back(name + ": no sample faced a camera: normal signs were propagated from the topmost point");
     }
   }
 

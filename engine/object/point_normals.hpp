@@ -1,9 +1,9 @@
 #pragma once
 // Normals of a point cloud: the least-variance direction of each point's k nearest neighbours
-// (principal component analysis), then a consistent outward sign, either toward the camera
-// that saw the point or, without cameras, propagated along a minimum spanning tree of the
-// neighbour graph whose edges cost 1 - |n_i . n_j| (Hoppe et al. 1992), so the sign travels
-// across flat regions first and across sharp creases last.
+// (principal component analysis), and two simple sign rules: toward the camera that saw the
+// point, or propagated along a minimum spanning tree of the neighbour graph (Hoppe et al.
+// 1992). The reconstruction signs normals with orient_normals (point_orientation.hpp), which
+// combines both where each is reliable.
 
 #include <Eigen/Core>
 #include <cstdint>

@@ -18,7 +18,9 @@
 #include "object/point_kd_tree.hpp"
 #include "object/point_neighbours.hpp"
 #include "object/point_normals.hpp"
+#include "object/point_orientation.hpp"
 #include "object/point_outliers.hpp"
+#include "object/point_visibility.hpp"
 #include "object/point_winding_number.hpp"
 #include "object/primitive.hpp"
 #include "test_helpers.hpp"
@@ -167,6 +169,96 @@ TEST(PointNormals, PcaNormalsOrientedTowardViewpointsAndByPropagation) {
   EXPECT_EQ(outward, points.size());
 }
 
+// The z-buffer of a sphere seen from outside: a point is visible exactly when the camera lies
+// above its tangent plane. Away from the silhouette (15 degrees either side), the visible ones
+// sit within a bin-and-slope tolerance of the nearest point of their 3 x 3 bins and the hidden
+// ones about the sphere's thickness along the ray behind it.
+TEST(PointVisibility, DepthBehindNearestSeparatesTheSeenAndTheHiddenHalfOfASphere) {
+  std::mt19937_64 rng(12);
+  std::vector<Vector3d> points, normals;
+  const Vector3d centre(0.1, -0.05, 0.2);
+  const double radius = 0.04;
+  sample_sphere(rng, centre, radius, 20000, points, normals);
+  const Vector3d camera = centre + Vector3d(0.3, 0.2, 0.4);
+  const double bin = 0.003;
+  auto cosine_of = [&](std::size_t i) { return normals[i].dot((camera - points[i]).normalized()); };
+  const double margin = std::sin(15.0 * std::numbers::pi / 180.0);
+  const std::vector<double> behind = depth_behind_nearest(points, {}, camera, bin);
+  ASSERT_EQ(behind.size(), points.size());
+  int seen = 0, hidden = 0, unplaced_away_from_silhouette = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const double cosine = cosine_of(i);
+    if (std::abs(cosine) < margin) continue;
+    EXPECT_GE(behind[i], 0.0);
+    if (!std::isfinite(behind[i])) {
+      // Only within two bins of the silhouette, in the image: the point's ray passes within
+      // 2 bins * sqrt(2) + a bin of the sphere's rim.
+      const Vector3d ray = (points[i] - camera).normalized();
+      const Vector3d to_centre = centre - camera;
+      const double miss = (to_centre - to_centre.dot(ray) * ray).norm();  // ray to centre
+      const double rim = radius - miss;
+      unplaced_away_from_silhouette += rim > 4.0 * bin ? 1 : 0;
+      continue;
+    }
+    if (cosine > 0.0) {
+      ++seen;
+      EXPECT_LT(behind[i], bin * (1.0 + 2.0 * std::sqrt(1.0 - cosine * cosine) / cosine)) << i;
+    } else {
+      ++hidden;
+      EXPECT_GT(behind[i], 2.0 * radius * std::abs(cosine) - 2.0 * bin) << i;
+    }
+  }
+  EXPECT_EQ(unplaced_away_from_silhouette, 0);
+  EXPECT_GT(seen, 3000);
+  EXPECT_GT(hidden, 3000);
+  // A subset is binned on its own: the hidden half alone is the surface nearest the camera.
+  std::vector<std::int32_t> far_half;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (cosine_of(i) < -0.5) far_half.push_back(static_cast<std::int32_t>(i));
+  }
+  const std::vector<double> alone = depth_behind_nearest(points, far_half, camera, bin);
+  ASSERT_EQ(alone.size(), far_half.size());
+  int small = 0;
+  for (const double d : alone) small += d < 2.0 * bin ? 1 : 0;
+  EXPECT_GT(small, static_cast<int>(far_half.size() / 2));
+}
+
+std::size_t count_outward(const std::vector<Vector3d>& normals, const std::vector<Vector3d>& truth) {
+  std::size_t outward = 0;
+  for (std::size_t i = 0; i < normals.size(); ++i) outward += normals[i].dot(truth[i]) > 0.0;
+  return outward;
+}
+
+// A full sphere with one viewpoint: signing every normal toward the camera turns the far half
+// inward (the previous rule); orient_normals signs the half the camera sees and propagates
+// the rest.
+TEST(PointOrientation, FullSphereWithOneViewpointIsOrientedOutward) {
+  std::mt19937_64 rng(13);
+  std::vector<Vector3d> points, truth;
+  sample_sphere(rng, Vector3d(0.0, 0.02, 0.1), 0.04, 8000, points, truth);
+  const PointKdTree tree(points);
+  const NeighbourLists neighbours = find_neighbours(tree, points, 16);
+  const std::vector<Vector3d> raw = estimate_pca_normals(points, neighbours);
+  const std::vector<Vector3d> camera = {Vector3d(0.0, 0.02, 0.6)};
+  std::vector<Vector3d> toward = raw;
+  orient_toward_viewpoints(points, camera, {}, toward);
+  EXPECT_LT(count_outward(toward, truth), points.size() * 6 / 10);  // the far half inward
+  std::vector<Vector3d> oriented = raw;
+  const OrientationSummary summary = orient_normals(points, neighbours, camera, {}, 0.004, 0.0, oriented);
+  EXPECT_EQ(count_outward(oriented, truth), points.size());
+  EXPECT_GT(summary.confident, points.size() / 6);
+  EXPECT_EQ(summary.confident + summary.propagated, points.size());
+  EXPECT_EQ(summary.unanchored_parts, 0u);
+  EXPECT_FALSE(summary.virtual_cameras);
+  // The same cloud as two views, each point with the camera that saw it (front and back).
+  const std::vector<Vector3d> two = {Vector3d(0.0, 0.02, 0.6), Vector3d(0.0, 0.02, -0.4)};
+  std::vector<std::int32_t> view_of_point;
+  for (const Vector3d& n : truth) view_of_point.push_back(n.z() > 0.0 ? 0 : 1);
+  oriented = raw;
+  orient_normals(points, neighbours, two, view_of_point, 0.004, 0.0, oriented);
+  EXPECT_EQ(count_outward(oriented, truth), points.size());
+}
+
 TEST(PointOutliers, StrayPointsAreRemovedSurfacePointsKept) {
   std::mt19937_64 rng(4);
   std::vector<Vector3d> points, normals;
@@ -279,6 +371,75 @@ TEST(PointCloudObject, SingleViewIsClosedAndWarned) {
     EXPECT_LT(std::abs(model->signed_distance(p)), 0.75 * model->point_cloud_report()->grid_cell) << p.transpose();
   }
   EXPECT_LT(model->signed_distance(Vector3d(0.0, 0.0, 0.02)), 0.0);  // a solid under the cap
+}
+
+// The reconstruction of a full sphere with one viewpoint: it was refused as empty ("the normals may point inward").
+TEST(PointCloudObject, FullSphereWithOneViewpointReconstructsTheSphere) {
+  std::mt19937_64 rng(14);
+  const double radius = 0.04;
+  const Vector3d centre(0.0, 0.0, 0.05);
+  PointCloud cloud;
+  std::vector<Vector3d> normals;
+  sample_sphere(rng, centre, radius, 8000, cloud.points, normals);
+  cloud.viewpoints = {Vector3d(0.0, 0.0, 0.5)};
+  const auto model = ObjectModel::from_point_cloud(cloud, test_options());
+  EXPECT_TRUE(model->report().watertight);
+  const PointCloudReport* report = model->point_cloud_report();
+  ASSERT_TRUE(report != nullptr);
+  const double cell = report->grid_cell;
+  for (int trial = 0; trial < 200; ++trial) {
+    const Vector3d p = centre + radius * test::random_direction(rng);
+    EXPECT_LT(std::abs(model->signed_distance(p)), 0.5 * cell) << p.transpose();
+  }
+  const double volume = 4.0 / 3.0 * std::numbers::pi * std::pow(radius, 3);
+  EXPECT_NEAR(model->mass_properties().volume, volume, 0.03 * volume);
+}
+
+// A can like YCB 005 (tomato soup): a cylinder whose lid lies `recess` below a rim `rim` wide,
+// sampled by area with 1 mm noise and no normals or viewpoints. Propagating signs from the
+// topmost point alone (the rule before) turned the lid inward across the thin rim, so the
+// recess was filled (+3.7 % volume; the YCB can itself was refused as empty); the virtual
+// cameras sign what they see and the rest is propagated from there.
+TEST(PointCloudObject, CanWithRecessedLidWithoutViewpointsReconstructsTheCan) {
+  std::mt19937_64 rng(15);
+  const double radius = 0.033, height = 0.1, rim = 0.002, recess = 0.005;
+  const double inner = radius - rim;
+  const std::array<double, 5> area = {2.0 * std::numbers::pi * radius * height,                       // wall
+                                      std::numbers::pi * (radius * radius - inner * inner),            // rim top
+                                      2.0 * std::numbers::pi * inner * recess,                          // rim inside
+                                      std::numbers::pi * inner * inner,                                 // lid
+                                      std::numbers::pi * radius * radius};                              // bottom
+  const double total = area[0] + area[1] + area[2] + area[3] + area[4];
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::normal_distribution<double> noise(0.0, 0.001);
+  PointCloud cloud;
+  for (int i = 0; i < 60000; ++i) {
+    double pick = unit(rng) * total;
+    int part = 0;
+    while (part < 4 && pick > area[part]) pick -= area[part++];
+    const double angle = 2.0 * std::numbers::pi * unit(rng);
+    const Vector3d radial(std::cos(angle), std::sin(angle), 0.0);
+    Vector3d p;
+    if (part == 0) p = radius * radial + height * unit(rng) * Vector3d::UnitZ();
+    if (part == 1) p = std::sqrt(inner * inner + unit(rng) * (radius * radius - inner * inner)) * radial + height * Vector3d::UnitZ();
+    if (part == 2) p = inner * radial + (height - recess * unit(rng)) * Vector3d::UnitZ();
+    if (part == 3) p = inner * std::sqrt(unit(rng)) * radial + (height - recess) * Vector3d::UnitZ();
+    if (part == 4) p = radius * std::sqrt(unit(rng)) * radial;
+    cloud.points.push_back(p + Vector3d(noise(rng), noise(rng), noise(rng)));
+  }
+  const auto model = ObjectModel::from_point_cloud(cloud, test_options());
+  EXPECT_TRUE(model->report().watertight);
+  const double volume = std::numbers::pi * radius * radius * height - std::numbers::pi * inner * inner * recess;
+  EXPECT_NEAR(model->mass_properties().volume, volume, 0.03 * volume);
+  // The wall, the lid and the bottom, away from the rim and the edges, within 1.5 mm.
+  for (int trial = 0; trial < 100; ++trial) {
+    const double angle = 2.0 * std::numbers::pi * unit(rng);
+    const Vector3d radial(std::cos(angle), std::sin(angle), 0.0);
+    const Vector3d on_wall = radius * radial + (0.01 + 0.08 * unit(rng)) * Vector3d::UnitZ();
+    const Vector3d on_lid = 0.8 * inner * std::sqrt(unit(rng)) * radial + (height - recess) * Vector3d::UnitZ();
+    const Vector3d on_bottom = 0.8 * radius * std::sqrt(unit(rng)) * radial;
+    for (const Vector3d& p : {on_wall, on_lid, on_bottom}) EXPECT_LT(std::abs(model->signed_distance(p)), 1.5e-3) << p.transpose();
+  }
 }
 
 TEST(PointCloudObject, BadInputNamesTheFieldAndTheReason) {
