@@ -292,7 +292,7 @@ TriangleMesh reconstruct_point_cloud(const PointCloud& cloud, const PointCloudOp
             name + ": only " + std::to_string(points.size()) + " samples remain after removing " +
                 std::to_string(report.outliers_removed) + " outlier points, too few for a surface");
     tree.emplace(points);
-    neighbours = find_neighbours(*tree, points, k);
+    neighbours = neighbours_after_removal(neighbours, keep, *tree, points);
   }
   report.points_used = n - report.outliers_removed;
   report.samples = points.size();

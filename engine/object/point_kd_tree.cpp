@@ -71,17 +71,23 @@ int PointKdTree::k_nearest(const Vector3d& q, int k, std::int32_t skip,
   if (nodes_.empty() || k <= 0) return 0;
   int found = 0;
   double worst = std::numeric_limits<double>::infinity();
-  std::array<std::int32_t, 2 * kMaxDepth + 4> stack;
+  // Each entry carries its box's squared distance, computed once when its parent is opened; a
+  // child already farther than the k-th nearest is not pushed.
+  struct Entry {
+    std::int32_t node;
+    double squared_distance;
+  };
+  std::array<Entry, 2 * kMaxDepth + 4> stack;
   int top = 0;
-  stack[top++] = 0;
+  stack[top++] = {0, box_squared_distance(q, nodes_[0].lower, nodes_[0].upper)};
   while (top > 0) {
-    const Node& node = nodes_[stack[--top]];
-    if (found == k && box_squared_distance(q, node.lower, node.upper) >= worst) continue;
+    const Entry entry = stack[--top];
+    if (entry.squared_distance >= worst) continue;  // worst is +inf until k are found
+    const Node& node = nodes_[entry.node];
     if (node.is_leaf()) {
       for (std::int32_t slot = node.right_or_first; slot < node.right_or_first + node.count; ++slot) {
-        if (order_[slot] == skip) continue;
         const double d2 = (ordered_points_[slot] - q).squaredNorm();
-        if (found == k && d2 >= worst) continue;
+        if (d2 >= worst || order_[slot] == skip) continue;
         // Insertion into the sorted list (k is small).
         int position = found < k ? found++ : k - 1;
         while (position > 0 && out[position - 1].squared_distance > d2) {
@@ -93,18 +99,16 @@ int PointKdTree::k_nearest(const Vector3d& q, int k, std::int32_t skip,
       }
       continue;
     }
-    const std::int32_t left = static_cast<std::int32_t>(&node - nodes_.data()) + 1;
+    const std::int32_t left = entry.node + 1;
     const std::int32_t right = node.right_or_first;
     const double d_left = box_squared_distance(q, nodes_[left].lower, nodes_[left].upper);
     const double d_right = box_squared_distance(q, nodes_[right].lower, nodes_[right].upper);
     // Push the farther child first so the nearer one is searched first.
-    if (d_left <= d_right) {
-      stack[top++] = right;
-      stack[top++] = left;
-    } else {
-      stack[top++] = left;
-      stack[top++] = right;
-    }
+    const bool left_nearer = d_left <= d_right;
+    const Entry nearer = left_nearer ? Entry{left, d_left} : Entry{right, d_right};
+    const Entry farther = left_nearer ? Entry{right, d_right} : Entry{left, d_left};
+    if (farther.squared_distance < worst) stack[top++] = farther;
+    if (nearer.squared_distance < worst) stack[top++] = nearer;
   }
   return found;
 }

@@ -30,4 +30,11 @@ struct NeighbourLists {
 /// Neighbour lists of every point; `tree` is built over `points`.
 NeighbourLists find_neighbours(const PointKdTree& tree, const std::vector<Eigen::Vector3d>& points, int k);
 
+/// The lists after removing the points with keep[i] == 0 from the cloud `lists` were found in:
+/// `tree` is built over the kept points (in their order). A kept point whose full list kept
+/// every neighbour has the same k nearest among the kept points, renumbered; the others (near
+/// a removed point) are queried again. The same lists as find_neighbours, up to ties.
+NeighbourLists neighbours_after_removal(const NeighbourLists& lists, const std::vector<char>& keep,
+                                        const PointKdTree& tree, const std::vector<Eigen::Vector3d>& kept_points);
+
 }  // namespace frogger

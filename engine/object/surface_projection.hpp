@@ -1,9 +1,11 @@
 #pragma once
 // The last step of a point-cloud reconstruction: each vertex of the level-set mesh moves along
-// the normal of the local plane of its nearest (denoised) samples (fit_robust_plane, so near a
-// crease the plane of the face the vertex is on wins) onto the weighted least-squares
-// quadratic height field of those samples over that plane (onto the plane itself when fewer
-// than 10 samples or a degenerate fit). The level
+// the normal of the local plane of the samples around its nearest (denoised) sample
+// (fit_robust_plane over that sample's `neighbours` nearest, so near a crease the plane of the
+// face the sample is on wins) onto the weighted least-squares quadratic height field of those
+// samples over that plane (onto the plane itself when fewer than 10 samples or a degenerate
+// fit). Each sample's patch is fitted once and shared by the vertices nearest to it (about
+// three per sample): a third of the fits and k-nearest queries of fitting at every vertex. The level
 // set of the winding number on a grid is off the samples by a fraction of a cell (linear
 // interpolation of a field that is not linear, the softening of each sample) and rounds
 // creases by about a cell; the projection puts the surface where the samples are. Vertices

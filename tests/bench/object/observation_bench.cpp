@@ -13,7 +13,8 @@
 // the TRUE object with the independent check (GraspValidator): feasible on the truth = surface
 // and collision tolerances (|s| <= 0.5 mm at each contact, collisions within 1 mm; also with
 // the surface tolerance relaxed to 1 mm), m·l* on the truth, and how many also keep m·l* >= l̄
-// there (the normals of a reconstruction differ from the truth's). Beside it the same trials
+// there (the normals of a reconstruction differ from the truth's); for grasps failed on the
+// surface, the worst contact's s on the model -> s on the truth (mm). Beside it the same trials
 // refined on the true mesh. Reconstruction error against the truth: |SDF of the model| at
 // 20,000 clean samples of the true surface (median, 95th percentile) and its signed median
 // (> 0: the model lies outside the truth). The pick simulation is not run here.
@@ -21,9 +22,12 @@
 // Usage: observation_bench [trials=8] [objects=box,cylinder] [observations=full,view1,view2]
 //                          [noise_mm=0,1,2] [points=100000] [edge_margin_mm=4] [threads=1]
 //                          [ycb_dir=../shared/ycb] [grid_resolution=default]
+//                          [model_surface_tolerance_mm=0.5]
 // edge_margin_mm is RefineOptions::edge_margin for the refinement on the reconstruction and
 // on the true mesh alike (0 = off): reconstructions round creases by about a grid cell, and
-// the min-weight metric seeks edges. Prints a Markdown table.
+// the min-weight metric seeks edges. model_surface_tolerance_mm is the surface tolerance of the
+// refinement on the reconstruction (the judgement on the truth keeps 0.5 mm): the refiner stops
+// anywhere within it, and the reconstruction's own error comes on top. Prints a Markdown table.
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -158,6 +162,8 @@ struct Judged {
   std::vector<double> min_weight_on_truth;  // of grasps feasible on the truth
   int meets_min_weight = 0;                 // of those, m·l* on the truth >= l̄
   std::map<std::string, int> failed;        // which group failed on the truth
+  std::vector<double> worst_model_mm;       // s on the model at the contact worst on the truth
+  std::vector<double> worst_truth_mm;       // s on the truth there (grasps failed on the surface)
 };
 
 // The "feasible on the truth": the contacts within the surface tolerance of the true
@@ -174,6 +180,7 @@ Judged judge(const frogger::RefineScenePtr& model_scene, const frogger::RefineSc
   const frogger::HeuristicSampler sampler = frogger::make_sampler(*model_scene);
   const std::vector<frogger::TrialResult> results = frogger::generate_trials(model_scene, sampler, trials, threads);
   frogger::GraspValidator validator(truth_scene);
+  frogger::GraspValidator model_validator(model_scene);
   const frogger::RefineTolerances& t = options.tolerances;
   Judged out;
   for (const frogger::TrialResult& trial : results) {
@@ -188,15 +195,30 @@ Judged judge(const frogger::RefineScenePtr& model_scene, const frogger::RefineSc
     } else {
       const frogger::ConstraintViolations& v = truth.violations;
       ++out.failed[v.surface > t.surface ? "surface" : v.collision > t.collision ? "collision" : "limits"];
+      if (v.surface > t.surface) {
+        const frogger::GraspEvaluation on_model = model_validator.evaluate(trial.result.q, trial.result.R_ref);
+        Eigen::Index worst = 0;
+        truth.surface_distances.cwiseAbs().maxCoeff(&worst);
+        out.worst_model_mm.push_back(on_model.surface_distances[worst] * 1e3);
+        out.worst_truth_mm.push_back(truth.surface_distances[worst] * 1e3);
+      }
     }
     out.feasible_on_truth_1mm += feasible_on_truth(truth, t, 1e-3) ? 1 : 0;
   }
   return out;
 }
 
+// The failed groups, and for surface failures the worst contact's s on the model -> on the truth
+// (mm; > 0 outside): whether the model's error or the refiner's slack on the model put it there.
 std::string failures(const Judged& judged) {
   std::string out;
   for (const auto& [group, count] : judged.failed) out += (out.empty() ? "" : ", ") + group + " " + std::to_string(count);
+  for (std::size_t i = 0; i < judged.worst_model_mm.size(); ++i) {
+    char text[64];
+    std::snprintf(text, sizeof(text), "%s%+.2f→%+.2f", i == 0 ? " (" : " ", judged.worst_model_mm[i], judged.worst_truth_mm[i]);
+    out += text;
+  }
+  if (!judged.worst_model_mm.empty()) out += ")";
   return out.empty() ? "-" : out;
 }
 
@@ -233,8 +255,10 @@ int main(int argc, char** argv) {
   options.edge_margin = edge_margin;
   frogger::RefineOptions truth_options = options;
   truth_options.edge_margin = 0.0;  // judged without it
-  std::printf("edge margin %.1f mm, %d trials per row, %d thread(s), grid %d\n\n", edge_margin * 1e3, trials, threads,
-              cloud_options.grid_resolution);
+  frogger::RefineOptions model_options = options;
+  if (argc > 10) model_options.tolerances.surface = std::atof(argv[10]) * 1e-3;
+  std::printf("edge margin %.1f mm, %d trials per row, %d thread(s), grid %d, surface tolerance on the model %.2f mm\n\n",
+              edge_margin * 1e3, trials, threads, cloud_options.grid_resolution, model_options.tolerances.surface * 1e3);
   std::printf("| object | observation | noise (mm) | points | recon (s) | model MB | err median / p95 (mm) | signed "
               "median (mm) | feasible on model | feasible on truth | on truth, 1 mm surface tol. | failed on truth | "
               "also m·l* >= l̄ on truth | median m·l* on truth |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
@@ -253,7 +277,7 @@ int main(int argc, char** argv) {
     }
     const auto truth_scene = frogger::RefineScene::create(robot, truth, Eigen::Isometry3d::Identity(), truth_options);
     const auto truth_refine_scene = frogger::RefineScene::create(robot, truth, Eigen::Isometry3d::Identity(), options);
-    const Judged baseline = judge(truth_refine_scene, truth_scene, trials, threads, options);
+    const Judged baseline = judge(truth_refine_scene, truth_scene, trials, threads, truth_options);
     std::printf("| %s | true mesh | - | - | - | %.1f | - | - | %d/%d | %d/%d | %d/%d | %s | %d/%d | %.3f |\n", name.c_str(),
                 static_cast<double>(truth->memory_bytes()) / 1e6, baseline.feasible_on_model, baseline.trials,
                 baseline.feasible_on_truth, baseline.trials, baseline.feasible_on_truth_1mm, baseline.trials,
@@ -299,8 +323,8 @@ int main(int argc, char** argv) {
           signed_error.push_back(-model->signed_distance(p));  // > 0: the model lies outside the truth
           abs_error.push_back(std::abs(signed_error.back()));
         }
-        const auto model_scene = frogger::RefineScene::create(robot, model, Eigen::Isometry3d::Identity(), options);
-        const Judged judged = judge(model_scene, truth_scene, trials, threads, options);
+        const auto model_scene = frogger::RefineScene::create(robot, model, Eigen::Isometry3d::Identity(), model_options);
+        const Judged judged = judge(model_scene, truth_scene, trials, threads, truth_options);
         std::printf("| %s | %s | %.0f | %zu | %.2f | %.1f | %.2f / %.2f | %+.3f | %d/%d | %d/%d | %d/%d | %s | %d/%d | %.3f |\n",
                     name.c_str(), observation.c_str(), noise_mm, cloud.points.size(), seconds,
                     static_cast<double>(model->memory_bytes()) / 1e6, median(abs_error) * 1e3,

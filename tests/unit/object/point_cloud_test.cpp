@@ -91,6 +91,29 @@ TEST(PointKdTree, KNearestMatchesBruteForce) {
   EXPECT_EQ(small.k_nearest(Vector3d::Zero(), 5, -1, found), 2);
 }
 
+// Removing points: the renumbered lists of untouched points and the re-queried lists of the
+// others are the lists a fresh search over the kept points finds.
+TEST(PointNeighbours, ListsAfterRemovalMatchAFreshSearch) {
+  std::mt19937_64 rng(16);
+  std::vector<Vector3d> points;
+  for (int i = 0; i < 3000; ++i) points.push_back(test::random_point(rng, Vector3d(0.05, 0.03, 0.02)));
+  const PointKdTree tree(points);
+  const NeighbourLists before = find_neighbours(tree, points, 12);
+  std::vector<char> keep(points.size(), 1);
+  std::uniform_int_distribution<std::size_t> pick(0, points.size() - 1);
+  for (int i = 0; i < 150; ++i) keep[pick(rng)] = 0;
+  std::vector<Vector3d> kept;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (keep[i]) kept.push_back(points[i]);
+  }
+  const PointKdTree kept_tree(kept);
+  const NeighbourLists fresh = find_neighbours(kept_tree, kept, 12);
+  const NeighbourLists updated = neighbours_after_removal(before, keep, kept_tree, kept);
+  EXPECT_EQ(updated.k, fresh.k);
+  EXPECT_EQ(updated.index, fresh.index);
+  EXPECT_EQ(updated.squared_distance, fresh.squared_distance);
+}
+
 TEST(PointWindingNumber, HierarchyMatchesPlainSumAndSeparatesInsideFromOutside) {
   std::mt19937_64 rng(2);
   std::vector<Vector3d> points, normals;
