@@ -61,7 +61,7 @@ PointWindingNumber::PointWindingNumber(const PointKdTree& tree, const std::vecto
     total_area[index] = area;
     const Vector3d far_corner =
         (node.upper - dipole.centre).cwiseAbs().cwiseMax((dipole.centre - node.lower).cwiseAbs());
-    dipole.radius = far_corner.norm();
+    dipole.far_squared = kAccuracy * kAccuracy * far_corner.squaredNorm();
   }
 }
 
@@ -83,9 +83,9 @@ double PointWindingNumber::evaluate(const Vector3d& q) const {
     const std::int32_t index = stack[--top];
     const Dipole& dipole = dipoles_[index];
     const Vector3d offset = dipole.centre - q;
-    const double distance = offset.norm();
-    if (distance > kAccuracy * dipole.radius) {
-      sum += dipole_far_field(dipole.area_normal, dipole.moment, offset, distance);
+    const double squared = offset.squaredNorm();
+    if (squared > dipole.far_squared) {
+      sum += dipole_far_field(dipole.area_normal, dipole.moment, offset, std::sqrt(squared));
       continue;
     }
     const PointKdTree::Node& node = nodes[index];

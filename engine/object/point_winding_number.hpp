@@ -30,11 +30,13 @@ class PointWindingNumber {
   static constexpr double kAccuracy = 2.5;
 
  private:
+  // The near/far test reads only the first 32 bytes (centre, far_squared): one cache line holds
+  // them for the two children of a node more often than with the radius after the moment.
   struct Dipole {
     Eigen::Vector3d centre;
+    double far_squared = 0.0;     // (kAccuracy * radius)^2: farther than this, the dipole is used
     Eigen::Vector3d area_normal;  // sum a_i n_i
     Eigen::Matrix3d moment;       // sum a_i (p_i - centre) n_i^T
-    double radius = 0.0;
   };
   // The contribution of one point, softened within its patch radius (so that w stays bounded
   // and crosses 1/2 on the points instead of jumping there).
