@@ -80,7 +80,8 @@ Graph symmetric_graph(const NeighbourLists& neighbours, std::size_t n) {
 }  // namespace
 
 std::size_t propagate_signs(const std::vector<Vector3d>& points, const NeighbourLists& neighbours,
-                            const std::vector<char>& fixed, std::vector<Vector3d>& normals) {
+                            const std::vector<char>& fixed, std::vector<Vector3d>& normals,
+                            const std::vector<Vector3d>& viewpoints) {
   const std::size_t n = points.size();
   require(fixed.size() == n && normals.size() == n, "propagate_signs: fixed and normals need one entry per point");
   const Graph graph = symmetric_graph(neighbours, n);
@@ -139,13 +140,29 @@ std::size_t propagate_signs(const std::vector<Vector3d>& points, const Neighbour
     done[seed] = 1;
     push_edges(seed);
     grow(&part);
-    const std::size_t voters = std::max<std::size_t>(1, part.size() / 20);
-    std::partial_sort(part.begin(), part.begin() + static_cast<std::ptrdiff_t>(voters), part.end(),
-                      [&](std::int32_t a, std::int32_t b) {
-                        return points[a].z() != points[b].z() ? points[a].z() > points[b].z() : a < b;
-                      });
     double vote = 0.0;
-    for (std::size_t m = 0; m < voters; ++m) vote += normals[part[m]].z();
+    if (!viewpoints.empty()) {
+      // With cameras: every point's cosine toward its nearest camera (a part no camera saw
+      // confidently is most often a small open patch, all of it facing its camera).
+      for (const std::int32_t i : part) {
+        double best = std::numeric_limits<double>::infinity();
+        Vector3d to_view = Vector3d::Zero();
+        for (const Vector3d& v : viewpoints) {
+          if ((v - points[i]).squaredNorm() < best) {
+            best = (v - points[i]).squaredNorm();
+            to_view = v - points[i];
+          }
+        }
+        if (best > 0.0) vote += normals[i].dot(to_view) / std::sqrt(best);
+      }
+    } else {
+      const std::size_t voters = std::max<std::size_t>(1, part.size() / 20);
+      std::partial_sort(part.begin(), part.begin() + static_cast<std::ptrdiff_t>(voters), part.end(),
+                        [&](std::int32_t a, std::int32_t b) {
+                          return points[a].z() != points[b].z() ? points[a].z() > points[b].z() : a < b;
+                        });
+      for (std::size_t m = 0; m < voters; ++m) vote += normals[part[m]].z();
+    }
     if (vote < 0.0) {
       for (const std::int32_t i : part) normals[i] = -normals[i];
     }
@@ -167,9 +184,12 @@ OrientationSummary orient_normals(const std::vector<Vector3d>& points, const Nei
   std::vector<double> vote(n, 0.0);
   std::vector<double> weight(n, 0.0);
   std::vector<std::int32_t> subset;
+  // A point with a view index was seen by that camera (a depth image's pixel is the first
+  // surface its ray meets): only the others go through the z-buffer.
+  const bool seen_by_index = !view_of_point.empty() && !viewpoints.empty();
   for (std::size_t c = 0; c < cameras.size(); ++c) {
     subset.clear();
-    if (!view_of_point.empty() && !viewpoints.empty()) {
+    if (seen_by_index) {
       for (std::size_t i = 0; i < n; ++i) {
         if (view_of_point[i] == static_cast<std::int32_t>(c)) subset.push_back(static_cast<std::int32_t>(i));
       }
@@ -177,7 +197,8 @@ OrientationSummary orient_normals(const std::vector<Vector3d>& points, const Nei
       subset.resize(n);
       for (std::size_t i = 0; i < n; ++i) subset[i] = static_cast<std::int32_t>(i);
     }
-    const std::vector<double> behind = depth_behind_nearest(points, subset, cameras[c], bin);
+    const std::vector<double> behind =
+        seen_by_index ? std::vector<double>(subset.size(), 0.0) : depth_behind_nearest(points, subset, cameras[c], bin);
     for (std::size_t m = 0; m < subset.size(); ++m) {
       const auto i = static_cast<std::size_t>(subset[m]);
       const Vector3d ray = (cameras[c] - points[i]).normalized();
@@ -247,7 +268,7 @@ OrientationSummary orient_normals(const std::vector<Vector3d>& points, const Nei
   }
   for (std::size_t i = 0; i < n; ++i) summary.dropped += confident[i] && !kept[i] ? 1 : 0;
   for (std::size_t i = 0; i < n; ++i) summary.confident += kept[i] ? 1 : 0;
-  summary.unanchored_parts = propagate_signs(points, neighbours, kept, normals);
+  summary.unanchored_parts = propagate_signs(points, neighbours, kept, normals, viewpoints);
   summary.propagated = n - summary.confident;
   return summary;
 }

@@ -1,8 +1,9 @@
 #pragma once
 // Outward signs for the unsigned (PCA) normals of a point cloud, in two stages:
-//  1. Confident signs where a camera saw the point: the point lies on the surface nearest the
-//     camera along its ray (point_visibility.hpp: within a bin-and-slope tolerance of the
-//     nearest point of its z-buffer bin and the 8 around it) and its normal faces the ray within 60 degrees; the
+//  1. Confident signs where a camera saw the point: the point has that camera's view index (a
+//     depth image's pixel), or, without view indices, lies on the surface nearest the camera
+//     along its ray (point_visibility.hpp: within a bin-and-slope tolerance of the nearest
+//     point of its z-buffer bin and the 8 around it); and its normal faces the ray within 60 degrees; the
 //     normal is signed toward that camera (votes of every camera that saw it, weighted by the
 //     cosine). The cameras are the cloud's viewpoints (a point with a view index only its own
 //     camera), or, for a cloud without any, 14 virtual cameras far out around the cloud (the
@@ -14,7 +15,9 @@
 //  2. The rest by minimum-spanning-tree propagation (Hoppe et al. 1992: edges cost
 //     1 - |n_i . n_j|, so signs travel across flat regions first, creases last) grown from all
 //     confident points at once; a neighbour-graph part without any confident point is grown
-//     from its topmost point and signed by the vote of its highest 5 % (normals up).
+//     from its topmost point and signed toward the viewpoints on balance (an open patch a camera
+//     saw from too few samples), or without viewpoints by the vote of its highest 5 % (normals
+//     up).
 // Signing every point toward its camera (the previous rule) turns the far half of a full
 // cloud with one viewpoint inward; propagating from the topmost point alone flips across thin
 // rims (a YCB can's lip).
@@ -46,9 +49,11 @@ OrientationSummary orient_normals(const std::vector<Eigen::Vector3d>& points, co
 
 /// Stage 2 alone: signs spread from the points with `fixed[i]` set (their signs kept) along the
 /// minimum spanning tree of the symmetric neighbour graph; parts without a fixed point are
-/// grown from their topmost point and signed so that their highest 5 % of normals point up.
+/// grown from their topmost point and signed so that their normals face their points' nearest
+/// `viewpoints` on balance, or without viewpoints so that their highest 5 % of normals point up.
 /// Returns the number of parts without a fixed point.
 std::size_t propagate_signs(const std::vector<Eigen::Vector3d>& points, const NeighbourLists& neighbours,
-                            const std::vector<char>& fixed, std::vector<Eigen::Vector3d>& normals);
+                            const std::vector<char>& fixed, std::vector<Eigen::Vector3d>& normals,
+                            const std::vector<Eigen::Vector3d>& viewpoints = {});
 
 }  // namespace frogger

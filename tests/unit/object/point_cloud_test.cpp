@@ -282,6 +282,30 @@ TEST(PointOrientation, FullSphereWithOneViewpointIsOrientedOutward) {
   EXPECT_EQ(count_outward(oriented, truth), points.size());
 }
 
+// A part no camera saw confidently is signed toward the viewpoints on balance: a cap seen from
+// below (as a sparse depth image's half-sphere is) would be turned inward by the normals-up vote.
+TEST(PointOrientation, UnanchoredCapIsSignedTowardItsCamera) {
+  std::mt19937_64 rng(17);
+  std::vector<Vector3d> all, truth_all, points, truth;
+  sample_sphere(rng, Vector3d(0.0, 0.0, 0.3), 0.05, 4000, all, truth_all);
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (truth_all[i].z() < -0.3) {
+      points.push_back(all[i]);
+      truth.push_back(truth_all[i]);
+    }
+  }
+  const PointKdTree tree(points);
+  const NeighbourLists neighbours = find_neighbours(tree, points, 16);
+  const std::vector<Vector3d> raw = estimate_pca_normals(points, neighbours);
+  const std::vector<char> none(points.size(), 0);
+  std::vector<Vector3d> up = raw;
+  EXPECT_EQ(propagate_signs(points, neighbours, none, up), 1u);
+  EXPECT_EQ(count_outward(up, truth), 0u);  // the highest points' normals up: all inward
+  std::vector<Vector3d> toward = raw;
+  EXPECT_EQ(propagate_signs(points, neighbours, none, toward, {Vector3d::Zero()}), 1u);
+  EXPECT_EQ(count_outward(toward, truth), points.size());
+}
+
 TEST(PointOutliers, StrayPointsAreRemovedSurfacePointsKept) {
   std::mt19937_64 rng(4);
   std::vector<Vector3d> points, normals;

@@ -81,13 +81,15 @@ class ObservationTest(unittest.TestCase):
         again = self.client.register_point_cloud(points, points / 0.04, options=FAST_GRID)
         self.assertEqual(again.id, with_normals.id)
         self.assertTrue(again.already_registered)
-        # Normals estimated and oriented toward the camera: the points that camera can see (a
-        # full sphere with one viewpoint would orient the back half inward).
-        seen = points[points[:, 2] > 0.005]
-        estimated = self.client.register_point_cloud(seen, viewpoints=[0.0, 0.0, 0.5],
+        # Normals estimated and signed toward the camera where it saw the points, propagated
+        # over the far half it could not see: the whole sphere comes back (signing every normal
+        # toward the camera turned the far half inward and the cloud was refused as empty).
+        estimated = self.client.register_point_cloud(points, viewpoints=[0.0, 0.0, 0.5],
                                                      options=FAST_GRID)
         self.assertTrue(estimated.message.report.point_cloud.normals_estimated)
         self.assertNotEqual(estimated.id, with_normals.id)
+        np.testing.assert_allclose(estimated.aabb_min, [-0.04] * 3, atol=0.006)
+        np.testing.assert_allclose(estimated.aabb_max, [0.04] * 3, atol=0.006)
         # The reconstructed object serves a refinement like any other.
         results = self.client.refine(self.robot, with_normals, self.robot.nominal_q,
                                      options={"max_evaluations": 20})
