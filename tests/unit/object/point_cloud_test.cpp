@@ -1,7 +1,9 @@
-// Point-cloud objects: the kd-tree against brute force, the fast winding number against its
-// plain sum and the analytic inside/outside, marching tetrahedra against an analytic sphere,
-// normal estimation and orientation, the whole reconstruction against the analytic SDF of
-// sampled spheres and boxes, and bad input.
+// Point-cloud objects: the kd-tree against brute force, neighbour lists after removal against
+// a fresh search, the fast winding number against its plain sum and the analytic
+// inside/outside, marching tetrahedra against an analytic sphere, normal estimation, the
+// z-buffer against the analytic visibility of a sphere, orientation (one viewpoint on a full
+// sphere, a part no camera saw), the whole reconstruction against the analytic SDF of sampled
+// spheres, boxes and a can with a recessed lid, and bad input.
 
 #include <gtest/gtest.h>
 
