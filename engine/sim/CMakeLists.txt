@@ -8,6 +8,7 @@ add_library(frogger_sim STATIC
   mjcf_writer.cpp
   sim_scene.cpp
   squeeze.cpp
+  base_trajectory.cpp
   grasp_force_qp.cpp
   grasp_controller.cpp
   grasp_simulation.cpp

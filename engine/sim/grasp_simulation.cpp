@@ -12,6 +12,7 @@
 
 #include <memory>
 
+#include "sim/base_trajectory.hpp"
 #include "sim/grasp_controller.hpp"
 #include "sim/squeeze.hpp"
 
@@ -19,13 +20,6 @@ namespace frogger {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-// 0 → 1 with zero slope at both ends.
-double smooth_step(double tau) {
-  if (tau <= 0.0) return 0.0;
-  if (tau >= 1.0) return 1.0;
-  return 0.5 - 0.5 * std::cos(kPi * tau);
-}
 
 double rotation_angle(const Eigen::Matrix3d& R) {
   return Eigen::AngleAxisd(R).angle();
@@ -268,7 +262,14 @@ ShakyPickupResult shaky_pickup(const SimScene& scene, const SimulationStop& shou
     mj_forward(&scene.model(), at_start.get());
     initial_penetration = deepest_hand_object_penetration(scene, *at_start);
   }
-  episode.squeeze_and_settle();
+  const Eigen::Vector3d down(0.0, 0.0, -o.gravity);
+  if (o.paper_start) {
+    // The paper's start: the controller at full force from q* with full gravity, no closing.
+    episode.set_squeeze(1.0);
+    episode.set_gravity(down);
+  } else {
+    episode.squeeze_and_settle();
+  }
   ShakyPickupResult result;
   result.min_fingertips_in_contact = static_cast<int>(scene.spec().robot->fingertips().size());
   fingertips_in_contact = episode.fingertips_in_contact();
@@ -307,8 +308,6 @@ ShakyPickupResult shaky_pickup(const SimScene& scene, const SimulationStop& shou
     }
     return true;
   };
-  const Eigen::Vector3d down(0.0, 0.0, -o.gravity);
-  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
 
   // Per-axis phases of the shake: the only randomness, drawn from the seed.
   std::mt19937_64 rng(o.seed);
@@ -316,26 +315,20 @@ ShakyPickupResult shaky_pickup(const SimScene& scene, const SimulationStop& shou
   std::array<double, 6> phases{};
   for (double& p : phases) p = uniform(rng);
 
-  // The base's offset at time t after the lift began: the lift profile plus the shake, which
-  // runs from shake_start_s for shake_time_s, fading in and out over shake_fade_s.
-  const double lift = o.lift_height_m;
-  const double shake_end = o.shake_start_s + o.shake_time_s;
-  const auto shake_on = [&](double t) { return o.shake_time_s > 0.0 && t >= o.shake_start_s && t < shake_end; };
+  // The base's offset at time t after the lift began (t < 0: before it): the lift profile plus
+  // the shake (base_trajectory.hpp), through the speed limit when one is set.
+  const BaseTrajectory trajectory(o, phases);
+  BaseSpeedLimiter limiter(o.base_speed_limit_m_s, o.timestep_s);
+  BaseTrackingFilter tracking(o.base_tracking_frequency_hz, o.base_tracking_damping_ratio, o.timestep_s);
+  const bool filtered = o.base_speed_limit_m_s > 0.0 || o.base_tracking_frequency_hz > 0.0;
   const auto base_offset = [&](double t) {
-    Eigen::Vector3d dp(0, 0, lift * smooth_step(t / o.lift_time_s)), dtheta = zero;
-    if (shake_on(t)) {
-      const double ts = t - o.shake_start_s;
-      const double fade = o.shake_fade_s > 0.0
-                              ? smooth_step(ts / o.shake_fade_s) * smooth_step((shake_end - t) / o.shake_fade_s)
-                              : 1.0;
-      for (int k = 0; k < 3; ++k) {
-        const double w = 2.0 * kPi * o.shake_frequencies_hz[static_cast<size_t>(k)];
-        dp[k] += fade * o.shake_translation_m * std::sin(w * ts + phases[static_cast<size_t>(k)]);
-        dtheta[k] = fade * o.shake_rotation_rad * std::sin(w * ts + phases[static_cast<size_t>(k + 3)]);
-      }
-    }
-    episode.set_base_offset(dp, dtheta);
+    const BaseOffset b = trajectory.at(t);
+    episode.set_base_offset(filtered ? tracking.step(limiter.step(b.dp)) : b.dp, b.dtheta);
   };
+  // Before the lift the base stays exactly where it is, unless the knots' spline, the speed
+  // limit or the tracking lag can move it then.
+  const bool move_before_lift = o.base_trajectory_knots > 0 || filtered;
+  const double shake_end = o.shake_start_s + o.shake_time_s;
 
   struct Phase {
     const char* name;
@@ -344,19 +337,28 @@ ShakyPickupResult shaky_pickup(const SimScene& scene, const SimulationStop& shou
   };
   // The hold lasts at least until the shake has ended.
   const double hold = std::max(o.hold_time_s, shake_end - o.lift_time_s);
-  const std::vector<Phase> phases_list = {
-      {"gravity", o.gravity_ramp_s, -1.0}, {"rest", o.rest_time_s, -1.0}, {"lift", o.lift_time_s, 0.0},
-      {"hold", hold, o.lift_time_s}};
+  const double still = o.gravity_ramp_s + o.rest_time_s;
+  std::vector<Phase> phases_list = {{"gravity", o.gravity_ramp_s, -still},
+                                    {"rest", o.rest_time_s, -o.rest_time_s},
+                                    {"lift", o.lift_time_s, 0.0},
+                                    {"hold", hold, o.lift_time_s}};
+  if (o.paper_start) {  // full gravity from the start: one still period
+    phases_list.erase(phases_list.begin());
+    phases_list.front() = {"rest", still, -still};
+  }
   for (const Phase& p : phases_list) {
     const auto before = [&](double t) {
+      const double t_lift = p.lift_offset + t;
       if (std::string_view(p.name) == "gravity") {
         episode.set_gravity(smooth_step(t / o.gravity_ramp_s) * down);
+      } else {
+        episode.set_gravity(down);
+      }
+      if (t_lift < 0.0) {
+        if (move_before_lift) base_offset(t_lift);
         return;
       }
-      episode.set_gravity(down);
-      if (p.lift_offset < 0.0) return;
-      const double t_lift = p.lift_offset + t;
-      phase = shake_on(t_lift) ? std::string(p.name) + "+shake" : std::string(p.name);
+      phase = trajectory.shake_on(t_lift) ? std::string(p.name) + "+shake" : std::string(p.name);
       base_offset(t_lift);
     };
     phase = p.name;

@@ -90,6 +90,17 @@ void validate_sim_options(const SimOptions& o) {
   require_non_negative(o.shake_start_s, "shake_start_s");
   require_non_negative(o.shake_time_s, "shake_time_s");
   require_non_negative(o.shake_fade_s, "shake_fade_s");
+  require(!o.paper_start || o.pickup_controller == PickupController::kGraspController,
+          "SimOptions.paper_start: needs pickup_controller = grasp_controller (the paper's start is its controller "
+          "at full force from q*)");
+  require(o.base_trajectory_knots == 0 || (o.base_trajectory_knots >= 2 && o.base_trajectory_knots <= 100000),
+          "SimOptions.base_trajectory_knots: must be 0 (off) or in [2, 100000] (got " +
+              std::to_string(o.base_trajectory_knots) + ")");
+  require_non_negative(o.base_speed_limit_m_s, "base_speed_limit_m_s");
+  require_non_negative(o.base_tracking_frequency_hz, "base_tracking_frequency_hz");
+  require(2.0 * 3.14159265358979323846 * o.base_tracking_frequency_hz * o.timestep_s <= 0.5,
+          "SimOptions.base_tracking_frequency_hz: 2 pi frequency timestep_s must be <= 0.5 (resolved by the step)");
+  require_non_negative(o.base_tracking_damping_ratio, "base_tracking_damping_ratio");
   require_positive(o.max_translation_m, "max_translation_m");
   require_positive(o.max_rotation_rad, "max_rotation_rad");
   require_positive(o.gravity_test_time_s, "gravity_test_time_s");

@@ -146,6 +146,35 @@ struct SimOptions {
   double shake_start_s = 0.25;
   double shake_time_s = 1.75;
   double shake_fade_s = 0.1;
+
+  // --- The paper's own pickup, item by item (off by default; README "Calibration against the
+  // paper's grasps": what each does to the agreement with their Drake outcomes) --------------
+  /// The shaky pickup starts as the paper's: no closing ramp or settle, the grasp controller at
+  /// full force from t = 0 at q* (fingertips overlapping the object as planned) with full
+  /// gravity (no ramp); the reference poses (the controller's desired pose and the failure
+  /// thresholds') are those at q*; the still period before the lift is gravity_ramp_s +
+  /// rest_time_s (the paper's 0.5 s). Grasp controller only; the six-gravity test keeps its
+  /// closing.
+  bool paper_start = false;
+  /// The lift's height linear in time (the paper's constant 0.1 m/s) instead of a smooth step.
+  bool linear_lift = false;
+  /// The shake's phases as the paper's code has them instead of drawn from `seed`: x = A
+  /// sin(ω_x t), y = A cos(ω_y t), z = A cos(ω_z t), t from the start of the still period
+  /// before the lift (the paper's t = 0); the seed then changes nothing.
+  bool shake_phases_from_time = false;
+  /// 0: the base trajectory is evaluated every step. N ≥ 2: sampled at N knots from the start
+  /// of the still period to the lift's end and interpolated by a cubic spline with zero end
+  /// velocities (the paper's 101 knots, 25 ms apart; engine/sim/base_trajectory.hpp).
+  int base_trajectory_knots = 0;
+  /// > 0: the base follows its trajectory at most this fast along each axis (m/s; the paper's
+  /// differential IK bounds the end effector's translational velocity to ±0.1 m/s). 0: off.
+  double base_speed_limit_m_s = 0.0;
+  /// > 0: the base follows its (speed-limited) command through a second-order lag of this
+  /// natural frequency (Hz) and `base_tracking_damping_ratio` along each axis, standing in for
+  /// the paper's barely damped arm tracking (joint PD 500 N m/rad with 0.01 or 0.001 N m s/rad;
+  /// base_trajectory.hpp). 0: off (the command itself).
+  double base_tracking_frequency_hz = 0.0;
+  double base_tracking_damping_ratio = 0.05;
   /// Failure when, from the end of the settle phase on, the object moves relative to where the
   /// palm carries it by more than these: its centre of mass by `max_translation_m` (only
   /// vertically when `max_translation_vertical_only`, as the paper: 7.5 cm in z), its frame by

@@ -14,6 +14,11 @@ frogger_add_test(test_grasp_gltf_export
   LIBS frogger_sim assimp::assimp
   LABELS unit)
 
+frogger_add_test(test_base_trajectory
+  SOURCES test_base_trajectory.cpp
+  LIBS frogger_sim
+  LABELS unit)
+
 frogger_add_test(test_grasp_force_qp
   SOURCES test_grasp_force_qp.cpp
   LIBS frogger_sim NLopt::nlopt

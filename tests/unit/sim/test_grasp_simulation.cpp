@@ -224,5 +224,39 @@ TEST(GraspSimulation, SameSeedSameOutcome) {
   EXPECT_NE(a.shaky_pickup.max_translation_m, c.shaky_pickup.max_translation_m);
 }
 
+TEST(GraspSimulation, PapersStartAndTrajectory) {
+  const SphereGrasp& g = sphere_grasp();
+  ASSERT_TRUE(g.result.feasible());
+  // The paper's pickup item by item: no closing (full force and gravity from q*), its 101-knot
+  // spline of a linear lift, its shake phases without a fade, the 0.1 m/s speed bound.
+  SimSceneSpec spec = spec_for(g, g.result.q);
+  spec.options.run_gravity_test = false;
+  spec.options.paper_start = true;
+  spec.options.base_trajectory_knots = 101;
+  spec.options.linear_lift = true;
+  spec.options.shake_phases_from_time = true;
+  spec.options.shake_fade_s = 0.0;
+  spec.options.base_speed_limit_m_s = 0.1;
+  spec.options.seed = 3;
+  const GraspSimulationResult a = simulate_grasp(SimScene(spec));
+  // Nothing ran before the protocol: the "after closing" diagnostics are those at q*.
+  EXPECT_EQ(a.squeeze_drift_m, 0.0);
+  EXPECT_EQ(a.penetration_m, a.initial_penetration_m);
+  EXPECT_EQ(a.fingertips_in_contact, 4);
+  if (a.shaky_pickup.success) {
+    EXPECT_NEAR(a.simulated_time_s, 0.5 + 2.0 + 1.0, 0.005);  // still, lift, hold: no closing
+  } else {
+    EXPECT_NE(a.shaky_pickup.failed_phase, "gravity");  // full gravity from the start: no ramp phase
+    EXPECT_NE(a.shaky_pickup.failed_phase, "unstable");
+  }
+  // The phases come from the time, not the seed: another seed, the same run (bitwise).
+  spec.options.seed = 4;
+  const GraspSimulationResult b = simulate_grasp(SimScene(spec));
+  EXPECT_EQ(a.shaky_pickup.success, b.shaky_pickup.success);
+  EXPECT_EQ(a.shaky_pickup.max_translation_m, b.shaky_pickup.max_translation_m);
+  EXPECT_EQ(a.shaky_pickup.max_rotation_rad, b.shaky_pickup.max_rotation_rad);
+  EXPECT_EQ(a.simulated_time_s, b.simulated_time_s);
+}
+
 }  // namespace
 }  // namespace frogger
