@@ -7,6 +7,7 @@
 //                        [--no-simulate] [--gravity-test] [--sim-seed 0]
 //                        [--pickup-controller grasp_controller|servo_squeeze] [--our-mass-properties]
 //                        [--first-grasps N] [--damp-world-velocity]
+//                        [--sim-option NAME=VALUE ...]
 //
 // For each object: our mesh (<name>_clean.obj when present), the object at their X_WO (lifted
 // onto the table when our mesh reaches below it there), their μ, l̄, d_min and d_pen; each of
@@ -33,6 +34,7 @@
 #include <memory>
 #include <mutex>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -73,7 +75,69 @@ struct Options {
   bool our_mass_properties = false;
   int first_grasps = 0;  // > 0: only each method's first N trials
   bool damp_world_velocity = false;
+  std::vector<std::string> sim_options;  // NAME=VALUE, applied last (README "Calibration")
 };
+
+#ifdef FROGGER_WITH_SIM
+// `--sim-option NAME=VALUE`: the SimOptions fields an experiment on the paper's pickup varies,
+// by their C++ names. InputError naming the flag for an unknown name or a malformed value.
+void apply_sim_option(SimOptions& sim, const std::string& assignment) {
+  const size_t eq = assignment.find('=');
+  require(eq != std::string::npos && eq > 0, "--sim-option: '" + assignment + "' is not NAME=VALUE");
+  const std::string name = assignment.substr(0, eq), value = assignment.substr(eq + 1);
+  const std::map<std::string, double SimOptions::*> doubles = {
+      {"timestep_s", &SimOptions::timestep_s},
+      {"friction_coefficient", &SimOptions::friction_coefficient},
+      {"impratio", &SimOptions::impratio},
+      {"contact_time_constant_s", &SimOptions::contact_time_constant_s},
+      {"link_density", &SimOptions::link_density},
+      {"joint_damping", &SimOptions::joint_damping},
+      {"joint_armature", &SimOptions::joint_armature},
+      {"base_weld_time_constant_s", &SimOptions::base_weld_time_constant_s},
+      {"controller_null_stiffness", &SimOptions::controller_null_stiffness},
+      {"controller_pinv_damping_m", &SimOptions::controller_pinv_damping_m},
+      {"squeeze_time_s", &SimOptions::squeeze_time_s},
+      {"settle_time_s", &SimOptions::settle_time_s},
+      {"gravity_ramp_s", &SimOptions::gravity_ramp_s},
+      {"rest_time_s", &SimOptions::rest_time_s},
+      {"shake_translation_m", &SimOptions::shake_translation_m},
+      {"shake_fade_s", &SimOptions::shake_fade_s},
+      {"max_rotation_rad", &SimOptions::max_rotation_rad},
+      {"base_speed_limit_m_s", &SimOptions::base_speed_limit_m_s},
+      {"base_tracking_frequency_hz", &SimOptions::base_tracking_frequency_hz},
+      {"base_tracking_damping_ratio", &SimOptions::base_tracking_damping_ratio}};
+  const std::map<std::string, bool SimOptions::*> bools = {
+      {"elliptic_cones", &SimOptions::elliptic_cones},
+      {"controller_hand_gravity", &SimOptions::controller_hand_gravity},
+      {"paper_start", &SimOptions::paper_start},
+      {"linear_lift", &SimOptions::linear_lift},
+      {"shake_phases_from_time", &SimOptions::shake_phases_from_time}};
+  const std::map<std::string, int SimOptions::*> ints = {{"contact_dimension", &SimOptions::contact_dimension},
+                                                         {"base_trajectory_knots", &SimOptions::base_trajectory_knots}};
+  const std::string where = "--sim-option " + name + ": ";
+  try {
+    size_t used = 0;
+    if (const auto d = doubles.find(name); d != doubles.end()) {
+      sim.*(d->second) = std::stod(value, &used);
+    } else if (const auto b = bools.find(name); b != bools.end()) {
+      require(value == "true" || value == "false", where + "'" + value + "' is not true or false");
+      sim.*(b->second) = value == "true";
+      used = value.size();
+    } else if (const auto i = ints.find(name); i != ints.end()) {
+      sim.*(i->second) = std::stoi(value, &used);
+    } else {
+      std::string known;
+      for (const auto& [n, _] : doubles) known += " " + n;
+      for (const auto& [n, _] : bools) known += " " + n;
+      for (const auto& [n, _] : ints) known += " " + n;
+      throw InputError("--sim-option: unknown option '" + name + "' (known:" + known + ")");
+    }
+    require(used == value.size(), where + "'" + value + "' is not a number");
+  } catch (const std::logic_error&) {  // std::stod / std::stoi: invalid_argument, out_of_range
+    throw InputError(where + "'" + value + "' is not a number");
+  }
+}
+#endif
 
 std::vector<std::string> split(const std::string& text) {
   std::vector<std::string> parts;
@@ -252,6 +316,7 @@ void run_object(const Options& o, const RobotModelPtr& robot, const std::string&
             sim.run_gravity_test = o.gravity_test;
             sim.controller_damp_world_velocity = o.damp_world_velocity;
             sim.seed = o.sim_seed;
+            for (const std::string& assignment : o.sim_options) apply_sim_option(sim, assignment);
             std::unique_ptr<SimScene> scene;
             {
               const std::lock_guard<std::mutex> lock(compile_mutex);
@@ -425,7 +490,21 @@ int run(const Options& o) {
   if (simulate) std::cout << "frogger-paper-trials: built without MuJoCo: validator only, no pickup\n";
   simulate = false;
 #endif
+  json sim_record;
+#ifdef FROGGER_WITH_SIM
+  {
+    // Bad --sim-option input stops the run before any grasp (exit 2), and the options are recorded.
+    SimOptions sim;
+    sim.pickup_controller = parse_pickup_controller(o.pickup_controller, "--pickup-controller");
+    for (const std::string& assignment : o.sim_options) apply_sim_option(sim, assignment);
+    validate_sim_options(sim);
+    sim_record = cli::sim_options_json(sim);  // the controller's μ is each method's own
+  }
+#else
+  require(o.sim_options.empty(), "--sim-option: built without MuJoCo, there is no pickup to set");
+#endif
   JsonLines out(o.json_path);
+  if (simulate) out.write({{"sim_options", sim_record}, {"sim_option_flags", o.sim_options}});
   std::cout << "frogger-paper-trials: " << objects.size() << " object(s), methods " << o.methods << ", robot "
             << o.robot << ", " << o.threads << " thread(s)" << (simulate ? ", shaky pickup" : ", no pickup")
             << (simulate && o.gravity_test ? " + six-gravity test" : "") << "\n";
@@ -464,6 +543,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--damp-world-velocity", options.damp_world_velocity,
                "The controller damps the object's world velocity, as the paper's code (default: relative to the palm)");
+  app.add_option("--sim-option", options.sim_options,
+                 "NAME=VALUE: set a SimOptions field for the pickup (repeatable; e.g. paper_start=true, "
+                 "timestep_s=0.001, base_trajectory_knots=101)");
   app.add_flag("--our-mass-properties", options.our_mass_properties,
                "Simulate the object with our mesh's mass properties at 150 kg/m^3 (default: theirs, as their "
                "Drake scene had them: their mass and inertia, centre of mass at the mesh origin)");
