@@ -115,26 +115,33 @@ void apply_sim_option(SimOptions& sim, const std::string& assignment) {
   const std::map<std::string, int SimOptions::*> ints = {{"contact_dimension", &SimOptions::contact_dimension},
                                                          {"base_trajectory_knots", &SimOptions::base_trajectory_knots}};
   const std::string where = "--sim-option " + name + ": ";
-  try {
+  // The whole value must be a number (std::stod / std::stoi throw invalid_argument or
+  // out_of_range, the base of InputError too: so nothing else is inside the try).
+  const auto parse = [&](auto convert) {
     size_t used = 0;
-    if (const auto d = doubles.find(name); d != doubles.end()) {
-      sim.*(d->second) = std::stod(value, &used);
-    } else if (const auto b = bools.find(name); b != bools.end()) {
-      require(value == "true" || value == "false", where + "'" + value + "' is not true or false");
-      sim.*(b->second) = value == "true";
-      used = value.size();
-    } else if (const auto i = ints.find(name); i != ints.end()) {
-      sim.*(i->second) = std::stoi(value, &used);
-    } else {
-      std::string known;
-      for (const auto& [n, _] : doubles) known += " " + n;
-      for (const auto& [n, _] : bools) known += " " + n;
-      for (const auto& [n, _] : ints) known += " " + n;
-      throw InputError("--sim-option: unknown option '" + name + "' (known:" + known + ")");
+    bool ok = true;
+    decltype(convert(value, &used)) result{};
+    try {
+      result = convert(value, &used);
+    } catch (const std::logic_error&) {
+      ok = false;
     }
-    require(used == value.size(), where + "'" + value + "' is not a number");
-  } catch (const std::logic_error&) {  // std::stod / std::stoi: invalid_argument, out_of_range
-    throw InputError(where + "'" + value + "' is not a number");
+    require(ok && used == value.size(), where + "'" + value + "' is not a number");
+    return result;
+  };
+  if (const auto d = doubles.find(name); d != doubles.end()) {
+    sim.*(d->second) = parse([](const std::string& v, size_t* used) { return std::stod(v, used); });
+  } else if (const auto b = bools.find(name); b != bools.end()) {
+    require(value == "true" || value == "false", where + "'" + value + "' is not true or false");
+    sim.*(b->second) = value == "true";
+  } else if (const auto i = ints.find(name); i != ints.end()) {
+    sim.*(i->second) = parse([](const std::string& v, size_t* used) { return std::stoi(v, used); });
+  } else {
+    std::string known;
+    for (const auto& entry : doubles) known += " " + entry.first;
+    for (const auto& entry : bools) known += " " + entry.first;
+    for (const auto& entry : ints) known += " " + entry.first;
+    throw InputError("--sim-option: unknown option '" + name + "' (known:" + known + ")");
   }
 }
 #endif
