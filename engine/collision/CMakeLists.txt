@@ -9,6 +9,7 @@ add_library(frogger_collision STATIC
   gjk_distance.cpp
   lowest_point.cpp
   object_geometry.cpp
+  self_pair_reach.cpp
   shape_sampling.cpp
   sphere_cover.cpp)
 target_link_libraries(frogger_collision

@@ -309,6 +309,14 @@ void CollisionEvaluator::evaluate(const KinematicsData& kin, Eigen::Ref<Eigen::V
 
   for (int k = 0; k < n; ++k) {
     const CollisionPair& pair = scene.pairs()[static_cast<size_t>(k)];
+    if (scene.never_active(k)) {
+      // Proven to stay at least the activation distance apart: the inactive constant.
+      PairWitness& witness = witnesses_[static_cast<size_t>(k)];
+      witness = PairWitness{};
+      witness.distance = activation;
+      g[k] = activation - pair.required_distance;
+      continue;
+    }
     const auto [first_a, last_a] = scene.link_shape_range(pair.link_a);
     ShapeDistance best;
     // Object pairs take their spheres first: exact and cheap, they set the cutoff below which

@@ -47,7 +47,8 @@ class CollisionEvaluator {
   /// ~2e-3). Non-sphere shape vs a mesh object: the conservative sphere-cover value
   /// min_leaves s(c) − r of ShapeCollisionData::sphere_cover (see sphere_cover.hpp), both signs:
   /// φ_true − cover bulge ≤ φ ≤ φ_true, with the deciding leaf's ∇s as the normal. No FCL call
-  /// and no allocation on that path; exact_signed_distances() stays exact.
+  /// and no allocation on that path; exact_signed_distances() stays exact. A pair the scene
+  /// proved never_active() gets the inactive constant without any query.
   void evaluate(const KinematicsData& kin, Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* dg_dq);
 
   /// Per-pair details of the last evaluate() call, indexed like CollisionScene::pairs().

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "collision/object_geometry.hpp"
+#include "collision/self_pair_reach.hpp"
 #include "collision/shape_sampling.hpp"
 #include "common/error.hpp"
 
@@ -151,6 +152,18 @@ CollisionScene::CollisionScene(RobotModelPtr robot, std::shared_ptr<const Object
       pairs_.push_back({PairKind::kTable, l, -1, settings_.d_min});
     }
   }
+
+  // Self pairs come first, in RobotModel::collision_pairs() order.
+  never_active_.assign(pairs_.size(), 0);
+  if (settings_.prune_far_self_pairs) {
+    SelfPairReachSettings reach;
+    reach.cutoff = settings_.activation_distance;
+    const std::vector<bool> far = self_pairs_never_within(*robot_, reach);
+    for (size_t k = 0; k < far.size(); ++k) never_active_[k] = far[k] ? 1 : 0;
+  }
+  for (size_t k = 0; k < pairs_.size(); ++k) {
+    if (never_active_[k] == 0) solver_pairs_.push_back(static_cast<int>(k));
+  }
 }
 
 namespace {
@@ -161,8 +174,8 @@ std::size_t capacity_bytes(const std::vector<T>& v) {
 }  // namespace
 
 std::size_t CollisionScene::memory_bytes() const {
-  std::size_t bytes = sizeof(*this) + capacity_bytes(pairs_) + capacity_bytes(shapes_) +
-                      capacity_bytes(link_shape_ranges_);
+  std::size_t bytes = sizeof(*this) + capacity_bytes(pairs_) + capacity_bytes(never_active_) +
+                      capacity_bytes(solver_pairs_) + capacity_bytes(shapes_) + capacity_bytes(link_shape_ranges_);
   for (const ShapeCollisionData& shape : shapes_) {
     bytes += capacity_bytes(shape.surface_samples_G) + capacity_bytes(shape.penetration_samples.fine_G) +
              capacity_bytes(shape.penetration_samples.group_begin) +

@@ -74,6 +74,14 @@ class CollisionScene {
   /// pairs (every link with geometry), link–table pairs (when settings().table).
   const std::vector<CollisionPair>& pairs() const { return pairs_; }
   int num_constraints() const { return static_cast<int>(pairs_.size()); }
+  /// True for a self pair proven to stay at least activation_distance apart for every
+  /// configuration within the joint limits (self_pair_reach.hpp; only with
+  /// settings().prune_far_self_pairs): evaluate() gives it the constant inactive value without
+  /// any query, and the solver leaves its row out.
+  bool never_active(int k) const { return never_active_[static_cast<size_t>(k)] != 0; }
+  /// Indices into pairs() of the pairs that are not never_active(), ascending: the solver's
+  /// collision rows.
+  const std::vector<int>& solver_pairs() const { return solver_pairs_; }
 
   /// Every robot collision shape, grouped by link in link order.
   const std::vector<ShapeCollisionData>& shapes() const { return shapes_; }
@@ -109,6 +117,8 @@ class CollisionScene {
   Eigen::Isometry3d X_OW_ = Eigen::Isometry3d::Identity();
   CollisionSettings settings_;
   std::vector<CollisionPair> pairs_;
+  std::vector<char> never_active_;
+  std::vector<int> solver_pairs_;
   std::vector<ShapeCollisionData> shapes_;
   std::vector<std::pair<int, int>> link_shape_ranges_;
   std::shared_ptr<fcl::CollisionGeometryd> object_geometry_;

@@ -21,6 +21,10 @@ struct CollisionSettings {
   /// Adds the plane z = 0 of the world as an obstacle (arm on a table); the links of a fixed
   /// base's root rigid body stand on it and are exempt.
   bool table = false;
+  /// Leaves out of the solver's rows the self pairs proven to stay at least activation_distance
+  /// apart over the joint limits (self_pair_reach.hpp): their row is that constant anyway.
+  /// The independent check (exact_signed_distances) still measures every pair.
+  bool prune_far_self_pairs = true;
 };
 
 }  // namespace frogger

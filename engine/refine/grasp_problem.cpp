@@ -20,6 +20,7 @@ GraspProblem::GraspProblem(RefineScenePtr scene)
   const int nc = num_contacts();
   const int num_coupling = static_cast<int>(robot.coupling_A().rows());
   const int num_pairs = scene_->collision_scene()->num_constraints();
+  const int num_rows = static_cast<int>(scene_->collision_scene()->solver_pairs().size());
   if (!is_frogger_) force_closure_.emplace(scene_->pyramid(), nc);
   collision_.emplace(scene_->collision_scene());
 
@@ -39,7 +40,7 @@ GraspProblem::GraspProblem(RefineScenePtr scene)
   q_.setZero(nq);
   objective_gradient_.setZero(nq);
   equality_.setZero(nc + num_coupling + (is_frogger_ ? 0 : 1));
-  inequality_.setZero((is_frogger_ ? 1 : 0) + (edge_margin_ > 0.0 ? nc : 0) + num_pairs);
+  inequality_.setZero((is_frogger_ ? 1 : 0) + (edge_margin_ > 0.0 ? nc : 0) + num_rows);
   equality_jacobian_.setZero(equality_.size(), nq);
   inequality_jacobian_.setZero(inequality_.size(), nq);
   // The coupling rows are linear: their Jacobian is A, once and for all.
@@ -186,10 +187,14 @@ void GraspProblem::evaluate_force_closure() {
 
 void GraspProblem::evaluate_collisions() {
   collision_->evaluate(kinematics_, collision_g_, &collision_dg_dq_);
-  const Eigen::Index num_pairs = collision_g_.size();
-  // c_k = d_k − min(φ_k, a) = −g_k ≤ 0.
-  inequality_.segment(collision_row(), num_pairs) = -collision_g_;
-  inequality_jacobian_.middleRows(collision_row(), num_pairs) = -collision_dg_dq_;
+  // c_k = d_k − min(φ_k, a) = −g_k ≤ 0, for the pairs that can become active.
+  const std::vector<int>& rows = collision_row_pairs();
+  const int first = collision_row();
+  for (size_t r = 0; r < rows.size(); ++r) {
+    const Eigen::Index row = first + static_cast<Eigen::Index>(r);
+    inequality_[row] = -collision_g_[rows[r]];
+    inequality_jacobian_.row(row) = -collision_dg_dq_.row(rows[r]);
+  }
 }
 
 }  // namespace frogger

@@ -11,7 +11,10 @@
 //   c rows, in order:  l̄ − m·l*(q)         FRoGGeR only  robust force closure
 //                      r + s(p_i + r n̄_i) − δ   i = 0..nc−1   edge margin, only when r > 0 (m);
 //                                          δ = kEdgeMarginSlackFraction × tolerances.edge_margin
-//                      d_k − min(φ_k, a)   k = 0..K−1    collision pairs of the CollisionScene (m)
+//                      d_k − min(φ_k, a)   k ∈ solver_pairs()   collision pairs of the CollisionScene
+//                                          that can become active (m): the self pairs proven
+//                                          never within a (CollisionScene::never_active) are
+//                                          the constant a − d_k with a zero gradient, left out
 //
 // Contact point p_i: the fingertip's p_LC in the world (forward kinematics), then in the object
 // frame O; J_i = R_OW J_W,i. Wrenches take torques about the scene's reference point p_OR
@@ -76,6 +79,8 @@ class GraspProblem {
   int min_weight_row() const;     ///< inequality row of l̄ − m·l* (FRoGGeR), −1 for Wu
   int edge_margin_row() const;    ///< first inequality row of the nc edge margins, −1 when r = 0
   int collision_row() const;      ///< first inequality row of the collision pairs
+  /// The collision pair (index into CollisionScene::pairs()) of collision row collision_row() + r.
+  const std::vector<int>& collision_row_pairs() const { return scene_->collision_scene()->solver_pairs(); }
 
   /// Starts a solve: sets the floating base's rotation reference R_ref (R_WB = exp([ω]×) R_ref),
   /// forgets the cache, the LP warm start and the collision normals, and reseeds the Hessian

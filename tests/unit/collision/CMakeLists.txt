@@ -10,3 +10,5 @@ frogger_add_test(test_gjk_distance SOURCES test_gjk_distance.cpp
                  LIBS frogger_collision LABELS unit)
 frogger_add_test(test_broadphase_bounds SOURCES test_broadphase_bounds.cpp
                  LIBS frogger_collision LABELS unit)
+frogger_add_test(test_self_pair_reach SOURCES test_self_pair_reach.cpp
+                 LIBS frogger_collision LABELS unit)

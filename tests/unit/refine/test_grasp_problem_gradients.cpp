@@ -129,13 +129,13 @@ void check_problem_at(GraspProblem& problem, const Eigen::VectorXd& q, const std
         }
       }
       const bool collision = r >= first_collision_row;
-      const double floor = collision ? collision_floor(problem.scene(), static_cast<int>(r) - first_collision_row) : 1e-8;
+      const double floor = collision ? collision_floor(problem.scene(), problem.collision_row_pairs()[static_cast<size_t>(r - first_collision_row)]) : 1e-8;
       const double tolerance = 10.0 * error + 1e-6 * std::abs(central) + floor;
       ++tally.checked;
       if (zero_row[static_cast<size_t>(r)] && collision) ++tally.zero_rows_checked;
       tally.worst_ratio = std::max(tally.worst_ratio, std::abs(analytic(r, j) - central) / tolerance);
       EXPECT_NEAR(analytic(r, j), central, tolerance)
-          << where << " row " << r << (collision ? " (collision pair " + pair_label(problem.scene(), static_cast<int>(r) - first_collision_row) + ")" : "")
+          << where << " row " << r << (collision ? " (collision pair " + pair_label(problem.scene(), problem.collision_row_pairs()[static_cast<size_t>(r - first_collision_row)]) + ")" : "")
           << " coordinate " << j << " ("
           << problem.scene().robot().coordinate_names()[static_cast<size_t>(j)] << ")";
     }
@@ -152,7 +152,7 @@ void check_problem(const RefineScenePtr& scene, int num_configurations, std::uin
   FdTally tally;
   int active_pairs = 0;
   ASSERT_EQ(problem.num_inequalities() - problem.collision_row(),
-            static_cast<int>(scene->collision_scene()->pairs().size()));
+            static_cast<int>(scene->collision_scene()->solver_pairs().size()));
   for (int c = 0; c < num_configurations; ++c) {
     const InitialGuess guess = sampler.sample(rng, sampler_workspace);
     Eigen::VectorXd q = guess.q;
