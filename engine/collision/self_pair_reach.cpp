@@ -247,6 +247,8 @@ void validate(const SelfPairReachSettings& s) {
   require(s.max_boxes_per_pair > 0,
           "self pair reach: max_boxes_per_pair must be > 0, got " + std::to_string(s.max_boxes_per_pair));
   require(s.num_samples >= 0, "self pair reach: num_samples must be >= 0, got " + std::to_string(s.num_samples));
+  require(s.max_subdivided_joints >= 0,
+          "self pair reach: max_subdivided_joints must be >= 0, got " + std::to_string(s.max_subdivided_joints));
 }
 
 bool prove_far(const RobotModel& robot, int link_a, int link_b, const SelfPairReachSettings& settings) {
@@ -321,6 +323,8 @@ bool prove_far(const RobotModel& robot, int link_a, int link_b, const SelfPairRe
     }
     if (!proves(p, point, point, target)) return false;
   }
+
+  if (dims > settings.max_subdivided_joints) return proves(p, lo, hi, target);
 
   // Depth-first branch and bound.
   std::vector<std::vector<double>> stack_lo{lo}, stack_hi{hi};

@@ -1,5 +1,5 @@
 #pragma once
-// Self-collision pairs that can never come close: a proof, once per robot and cutoff, that two
+// Self-collision pairs that can never come close: a proof, per robot and cutoff, that two
 // links stay at least `cutoff` apart for every configuration inside the joint limits, so their
 // collision row is the constant activation_distance − d_min with a zero gradient everywhere
 // and the solver need not carry it (CollisionScene::solver_pairs()).
@@ -17,7 +17,8 @@
 //    as diameter. The carried ball grows by that ball's radius (rotations and translations keep
 //    distances), so it contains the link's geometry for every q in B.
 //  * lower_bound(B) = min over the two links' carried balls of ‖c_a − c_b‖ − r_a − r_b ≤ the
-//    links' distance at every q in B. B is proven when lower_bound(B) ≥ cutoff + kProofMargin;
+//    links' distance at every q in B (a shape pair whose single enclosing balls are already far
+//    enough needs none of its cell balls). B is proven when lower_bound(B) ≥ cutoff + kProofMargin;
 //    otherwise it is split in two across the joint whose interval width times lever arm is
 //    largest, depth first, until every leaf is proven (the pair is far) or the box budget is
 //    spent (the pair is kept: unproven is never dropped).
@@ -26,7 +27,9 @@
 //    sequence) reject most close pairs at once.
 // Couplings (mimic joints) are ignored: each coordinate ranges over its own limits, a superset
 // of the feasible set. The floating base moves both links alike and does not enter.
-// Deterministic; no allocation after the per-pair set-up; independent of any scene.
+// Deterministic and independent of any scene. Cost (CollisionScene runs it once per scene, with
+// cutoff = activation_distance): allegro_rh 119 pairs, 19 proven, ~8 ms; fr3_allegro_rh 270
+// pairs, 33 proven, ~50–100 ms (wall, loaded 2-core machine).
 
 #include <utility>
 #include <vector>
@@ -43,6 +46,10 @@ struct SelfPairReachSettings {
   int max_boxes_per_pair = 100;
   /// Sampled configurations of the quick rejection.
   int num_samples = 64;
+  /// Pairs moved by more joints than this get the quick tests and the whole-range box only, no
+  /// subdivision: on fr3_allegro_rh (arm to finger chains of up to 11 joints) 6 proves the same
+  /// 33 pairs as no limit at half the cost; on allegro_rh the same 19.
+  int max_subdivided_joints = 6;
 };
 
 /// The same answer for every pair of robot.collision_pairs(), in order: true when the pair is
