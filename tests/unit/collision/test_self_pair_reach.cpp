@@ -170,5 +170,80 @@ TEST(SelfPairReach, SceneRowsAreUnchangedByThePruning) {
   }
 }
 
+// The lever arms bound how fast a pair's exact distance changes (link_pair_levers), on random
+// configurations and steps from 1 mrad to 0.5 rad, for every self pair of the hand.
+TEST(SelfPairReach, LeversBoundHowFastEveryDistanceChanges) {
+  const RobotModelPtr robot = load_builtin_robot("allegro_rh");
+  CollisionSettings settings;
+  settings.activation_distance = 10.0;
+  settings.prune_far_self_pairs = false;
+  auto scene = std::make_shared<CollisionScene>(robot, nullptr, Eigen::Isometry3d::Identity(), settings);
+  CollisionEvaluator evaluator(scene);
+  KinematicsData kin(*robot);
+  std::vector<std::vector<CoordinateLever>> levers;
+  for (const auto& [a, b] : robot->collision_pairs()) {
+    levers.push_back(link_pair_levers(*robot, a, b));
+    ASSERT_FALSE(levers.back().empty());
+    for (const CoordinateLever& lever : levers.back()) {
+      EXPECT_GE(lever.coordinate, robot->num_base_coordinates());
+      EXPECT_GT(lever.lever, 0.0);
+      EXPECT_LT(lever.lever, 0.5);  // nothing on the hand is half a metre from a joint
+    }
+  }
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  double tightest = 0.0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const Eigen::VectorXd q = random_configuration(*robot, rng);
+    const double size = std::pow(10.0, -3.0 + 2.7 * (0.5 + 0.5 * unit(rng)));
+    Eigen::VectorXd q2 = q;
+    for (int i = robot->num_base_coordinates(); i < robot->nq(); ++i) q2[i] += size * unit(rng);
+    q2 = q2.cwiseMax(robot->q_lower()).cwiseMin(robot->q_upper());
+    const Eigen::VectorXd g1 = test::constraint_values(evaluator, kin, q);
+    const Eigen::VectorXd g2 = test::constraint_values(evaluator, kin, q2);
+    for (size_t k = 0; k < levers.size(); ++k) {
+      double bound = 0.0;
+      for (const CoordinateLever& lever : levers[k]) bound += lever.lever * std::abs(q2[lever.coordinate] - q[lever.coordinate]);
+      const double change = std::abs(g2[static_cast<Eigen::Index>(k)] - g1[static_cast<Eigen::Index>(k)]);
+      EXPECT_LE(change, bound + 1e-9) << "pair " << k << " trial " << trial;
+      if (bound > 1e-4) tightest = std::max(tightest, change / bound);
+    }
+  }
+  // Not vacuous: some pair moves at a fair fraction of its bound.
+  EXPECT_GT(tightest, 0.2);
+}
+
+// evaluate(kin, q, ...) with its motion-bound skips gives bit for bit the rows of the plain
+// evaluate() along a random walk of small and large steps, some of them leaving the limits.
+TEST(SelfPairReach, MotionSkipsLeaveEveryRowUnchangedAlongAWalk) {
+  const RobotModelPtr robot = load_builtin_robot("allegro_rh");
+  const auto object = load_builtin_object("analytic_box");
+  auto scene = std::make_shared<CollisionScene>(robot, object, Eigen::Isometry3d::Identity(), CollisionSettings{});
+  ASSERT_FALSE(scene->levers().empty());
+  CollisionEvaluator skipping(scene), plain(scene);
+  KinematicsData kin(*robot);
+  std::mt19937 rng(77);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  int skips = 0;
+  Eigen::VectorXd q = test::configuration_near_object(*robot, *object, kin, rng, 0, 0.01);
+  for (int step = 0; step < 300; ++step) {
+    const double size = step % 50 == 0 ? 0.3 : step % 7 == 0 ? 0.05 : 0.003;
+    for (int i = robot->num_base_coordinates(); i < robot->nq(); ++i) q[i] += size * unit(rng);
+    if (step % 25 != 0) q = q.cwiseMax(robot->q_lower()).cwiseMin(robot->q_upper());  // else maybe outside
+    for (int i = 0; i < 3; ++i) q[i] += 0.002 * unit(rng);
+    forward_kinematics(*robot, kin, q);
+    Eigen::VectorXd g_skip(scene->num_constraints()), g_plain(scene->num_constraints());
+    Eigen::MatrixXd dg_skip, dg_plain;
+    skipping.evaluate(kin, q, g_skip, &dg_skip);
+    plain.evaluate(kin, g_plain, &dg_plain);
+    ASSERT_EQ(g_skip, g_plain) << "step " << step;
+    ASSERT_EQ(dg_skip, dg_plain) << "step " << step;
+    skips += skipping.last_motion_skips();
+    EXPECT_EQ(plain.last_motion_skips(), 0);
+  }
+  std::printf("motion-bound skips: %d pair evaluations of %d\n", skips, 300 * static_cast<int>(scene->solver_pairs().size()));
+  EXPECT_GT(skips, 0);
+}
+
 }  // namespace
 }  // namespace frogger
