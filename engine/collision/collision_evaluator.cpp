@@ -39,9 +39,6 @@ double aabb_distance(const Eigen::Vector3d& lo1, const Eigen::Vector3d& hi1,
 // bound and the exact query round differently, so a bound equal to the pair's best value could
 // hide a candidate a rounding error below it.
 constexpr double kPruneMargin = 1e-9;
-// A self pair is skipped by the motion bound only when it stays this far (m) beyond the
-// activation distance: far above GJK's rounding (~1e-10 m) and the bounds'.
-constexpr double kMotionSkipMargin = 1e-6;
 
 // What a shape pair's distance lower bound must reach for the pair to be skipped: the
 // activation distance, or just above the pair's best φ so far when that is positive. Never
@@ -90,8 +87,6 @@ CollisionEvaluator::CollisionEvaluator(std::shared_ptr<const CollisionScene> sce
   sphere_center_W_.resize(num_shapes, Eigen::Vector3d::Zero());
   J_a_.setZero(3, nq);
   J_b_.setZero(3, nq);
-  reference_lower_.assign(static_cast<size_t>(n), -kInfinity);
-  reference_q_.assign(scene_->levers().size(), 0.0);
   distance_request_ = fcl::DistanceRequestd(true, false, 0.0, 0.0, 1e-8, fcl::GST_INDEP);
   collision_request_ = fcl::CollisionRequestd(1, true);
   collision_result_.clear();
@@ -296,20 +291,6 @@ void CollisionEvaluator::table_distance(int shape, ShapeDistance& out) const {
 
 void CollisionEvaluator::evaluate(const KinematicsData& kin, Eigen::Ref<Eigen::VectorXd> g,
                                   Eigen::MatrixXd* dg_dq) {
-  evaluate_pairs(kin, nullptr, g, dg_dq);
-}
-
-void CollisionEvaluator::evaluate(const KinematicsData& kin, const Eigen::Ref<const Eigen::VectorXd>& q,
-                                  Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* dg_dq) {
-  if (q.size() != scene_->robot().nq()) {
-    throw InputError("collision evaluator: q has " + std::to_string(q.size()) + " entries, expected " +
-                     std::to_string(scene_->robot().nq()));
-  }
-  evaluate_pairs(kin, q.data(), g, dg_dq);
-}
-
-void CollisionEvaluator::evaluate_pairs(const KinematicsData& kin, const double* q, Eigen::Ref<Eigen::VectorXd> g,
-                                        Eigen::MatrixXd* dg_dq) {
   const CollisionScene& scene = *scene_;
   const RobotModel& robot = scene.robot();
   const int n = scene.num_constraints();
@@ -324,11 +305,7 @@ void CollisionEvaluator::evaluate_pairs(const KinematicsData& kin, const double*
   update_shape_poses(kin);
   sdf_queries_ = 0;
   narrowphase_queries_ = 0;
-  motion_skips_ = 0;
   const double activation = scene.settings().activation_distance;
-  const Eigen::VectorXd& q_lower = robot.q_lower();
-  const Eigen::VectorXd& q_upper = robot.q_upper();
-  const std::vector<CoordinateLever>& levers = scene.levers();
 
   for (int k = 0; k < n; ++k) {
     const CollisionPair& pair = scene.pairs()[static_cast<size_t>(k)];
@@ -340,34 +317,8 @@ void CollisionEvaluator::evaluate_pairs(const KinematicsData& kin, const double*
       g[k] = activation - pair.required_distance;
       continue;
     }
-    const auto [lever_first, lever_last] = scene.pair_lever_range(k);
-    const bool tracked = q != nullptr && lever_first != lever_last;
-    if (tracked && reference_lower_[static_cast<size_t>(k)] > activation) {
-      // How far the pair's distance can have moved since its last query.
-      double motion = 0.0;
-      bool inside = true;
-      for (int i = lever_first; i < lever_last; ++i) {
-        const CoordinateLever& lever = levers[static_cast<size_t>(i)];
-        const double value = q[lever.coordinate];
-        if (!(value >= q_lower[lever.coordinate] && value <= q_upper[lever.coordinate])) {
-          inside = false;
-          break;
-        }
-        motion += lever.lever * std::abs(value - reference_q_[static_cast<size_t>(i)]);
-      }
-      if (inside && reference_lower_[static_cast<size_t>(k)] - motion >= activation + kMotionSkipMargin) {
-        PairWitness& witness = witnesses_[static_cast<size_t>(k)];
-        witness = PairWitness{};
-        witness.distance = activation;
-        g[k] = activation - pair.required_distance;
-        ++motion_skips_;
-        continue;
-      }
-    }
     const auto [first_a, last_a] = scene.link_shape_range(pair.link_a);
     ShapeDistance best;
-    // Lower bound of the pair's distance: exact shape-pair values and the bounds of the skipped.
-    double lower = kInfinity;
     // Object pairs take their spheres first: exact and cheap, they set the cutoff below which
     // the link's other shapes must go to matter.
     const int passes = pair.kind == PairKind::kObject ? 2 : 1;
@@ -385,17 +336,11 @@ void CollisionEvaluator::evaluate_pairs(const KinematicsData& kin, const double*
               const size_t ub = static_cast<size_t>(sb);
               // Skipped when neither the row nor the pair's minimum could take its value.
               const double threshold = prune_threshold(best.phi, activation);
-              const double box_gap =
-                  aabb_distance(aabb_lower_W_[ua], aabb_upper_W_[ua], aabb_lower_W_[ub], aabb_upper_W_[ub]);
-              if (box_gap >= threshold) {
-                lower = std::min(lower, box_gap);  // > 0: the shapes are apart, so it bounds φ
-                continue;
-              }
-              const double sphere_gap = sphere_sphere_lower_bound(
-                  sphere_center_W_[ua], scene.shapes()[ua].bounding_sphere.radius, sphere_center_W_[ub],
-                  scene.shapes()[ub].bounding_sphere.radius);
-              if (sphere_gap >= threshold) {
-                lower = std::min(lower, sphere_gap);
+              if (aabb_distance(aabb_lower_W_[ua], aabb_upper_W_[ua], aabb_lower_W_[ub],
+                                aabb_upper_W_[ub]) >= threshold ||
+                  sphere_sphere_lower_bound(sphere_center_W_[ua], scene.shapes()[ua].bounding_sphere.radius,
+                                            sphere_center_W_[ub],
+                                            scene.shapes()[ub].bounding_sphere.radius) >= threshold) {
                 continue;
               }
               ++narrowphase_queries_;
@@ -407,7 +352,6 @@ void CollisionEvaluator::evaluate_pairs(const KinematicsData& kin, const double*
               d.shape_b = sb;
               set_normal_from_witnesses(d);
               keep_minimum(best, d);
-              lower = std::min(lower, d.phi);
             }
             break;
           }
@@ -444,17 +388,6 @@ void CollisionEvaluator::evaluate_pairs(const KinematicsData& kin, const double*
       }
     }
 
-    if (tracked) {
-      // The new reference: usable only with every lever coordinate within its limits.
-      bool inside = true;
-      for (int i = lever_first; i < lever_last; ++i) {
-        const CoordinateLever& lever = levers[static_cast<size_t>(i)];
-        const double value = q[lever.coordinate];
-        inside = inside && value >= q_lower[lever.coordinate] && value <= q_upper[lever.coordinate];
-        reference_q_[static_cast<size_t>(i)] = value;
-      }
-      reference_lower_[static_cast<size_t>(k)] = inside ? lower : -kInfinity;
-    }
     PairWitness& witness = witnesses_[static_cast<size_t>(k)];
     witness.active = best.phi < activation;
     if (!witness.active) {

@@ -50,18 +50,6 @@ class CollisionEvaluator {
   /// and no allocation on that path; exact_signed_distances() stays exact. A pair the scene
   /// proved never_active() gets the inactive constant without any query.
   void evaluate(const KinematicsData& kin, Eigen::Ref<Eigen::VectorXd> g, Eigen::MatrixXd* dg_dq);
-  /// The same, given the configuration q that `kin` was computed at: with
-  /// settings().motion_bound_skip, a self pair whose lower bound φ_ref from this evaluator's last
-  /// query of it (at q_ref) satisfies φ_ref − Σ_i lever_i |q_i − q_ref,i| ≥ activation_distance
-  /// + 1e-6 (CollisionScene::pair_levers; q and q_ref within the joint limits of those
-  /// coordinates) is given the inactive constant without a query: the same g and ∂g/∂q as
-  /// evaluate(kin, g, dg_dq), whatever points were evaluated before (its witness has no shapes).
-  /// φ_ref is the smallest of the exact shape-pair distances and the broadphase bounds of the
-  /// shape pairs it skipped. No allocation.
-  void evaluate(const KinematicsData& kin, const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::VectorXd> g,
-                Eigen::MatrixXd* dg_dq);
-  /// Self pairs the last evaluate() call skipped by the motion bound (profiling).
-  int last_motion_skips() const { return motion_skips_; }
 
   /// Per-pair details of the last evaluate() call, indexed like CollisionScene::pairs().
   const std::vector<PairWitness>& witnesses() const { return witnesses_; }
@@ -85,9 +73,6 @@ class CollisionEvaluator {
 
  private:
   void update_shape_poses(const KinematicsData& kin);
-  /// Both evaluate() overloads; q may be null (no motion-bound skip).
-  void evaluate_pairs(const KinematicsData& kin, const double* q, Eigen::Ref<Eigen::VectorXd> g,
-                      Eigen::MatrixXd* dg_dq);
   /// FCL signed distance of two convex geometries (GJK apart, collide() depth overlapping);
   /// witness points in W. The validation's path, independent of the solver's.
   double fcl_convex_distance(const fcl::CollisionGeometryd* geometry_a, const Eigen::Isometry3d& X_WA,
@@ -129,11 +114,6 @@ class CollisionEvaluator {
   Eigen::Matrix3Xd J_a_, J_b_;
   int sdf_queries_ = 0;
   int narrowphase_queries_ = 0;
-  int motion_skips_ = 0;
-  /// Per pair: φ_ref of its last query (−∞: none usable) and q_ref of its lever coordinates,
-  /// stored at levers_ offsets (CollisionScene::pair_levers).
-  std::vector<double> reference_lower_;
-  std::vector<double> reference_q_;
   fcl::DistanceRequestd distance_request_;
   fcl::DistanceResultd distance_result_;
   fcl::CollisionRequestd collision_request_;

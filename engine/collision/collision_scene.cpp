@@ -164,15 +164,6 @@ CollisionScene::CollisionScene(RobotModelPtr robot, std::shared_ptr<const Object
   for (size_t k = 0; k < pairs_.size(); ++k) {
     if (never_active_[k] == 0) solver_pairs_.push_back(static_cast<int>(k));
   }
-  lever_begin_.push_back(0);
-  for (size_t k = 0; k < pairs_.size(); ++k) {
-    const CollisionPair& pair = pairs_[k];
-    if (settings_.motion_bound_skip && pair.kind == PairKind::kSelf && never_active_[k] == 0) {
-      const std::vector<CoordinateLever> levers = link_pair_levers(*robot_, pair.link_a, pair.link_b);
-      levers_.insert(levers_.end(), levers.begin(), levers.end());
-    }
-    lever_begin_.push_back(static_cast<int>(levers_.size()));
-  }
 }
 
 namespace {
@@ -184,8 +175,7 @@ std::size_t capacity_bytes(const std::vector<T>& v) {
 
 std::size_t CollisionScene::memory_bytes() const {
   std::size_t bytes = sizeof(*this) + capacity_bytes(pairs_) + capacity_bytes(never_active_) +
-                      capacity_bytes(solver_pairs_) + capacity_bytes(lever_begin_) + capacity_bytes(levers_) +
-                      capacity_bytes(shapes_) + capacity_bytes(link_shape_ranges_);
+                      capacity_bytes(solver_pairs_) + capacity_bytes(shapes_) + capacity_bytes(link_shape_ranges_);
   for (const ShapeCollisionData& shape : shapes_) {
     bytes += capacity_bytes(shape.surface_samples_G) + capacity_bytes(shape.penetration_samples.fine_G) +
              capacity_bytes(shape.penetration_samples.group_begin) +

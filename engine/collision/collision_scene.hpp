@@ -16,7 +16,6 @@
 #include "collision/collision_pair.hpp"
 #include "collision/collision_settings.hpp"
 #include "collision/convex_support.hpp"
-#include "collision/self_pair_reach.hpp"
 #include "collision/sphere_cover.hpp"
 #include "object/object_model.hpp"
 #include "robot/robot_model.hpp"
@@ -83,14 +82,6 @@ class CollisionScene {
   /// Indices into pairs() of the pairs that are not never_active(), ascending: the solver's
   /// collision rows.
   const std::vector<int>& solver_pairs() const { return solver_pairs_; }
-  /// Lever arms of self pair k (link_pair_levers, self_pair_reach.hpp): levers()[first, last). Empty for
-  /// other pairs, for never_active() ones and without settings().motion_bound_skip.
-  /// Indices into levers().
-  std::pair<int, int> pair_lever_range(int k) const {
-    const auto u = static_cast<size_t>(k);
-    return {lever_begin_[u], lever_begin_[u + 1]};
-  }
-  const std::vector<CoordinateLever>& levers() const { return levers_; }
 
   /// Every robot collision shape, grouped by link in link order.
   const std::vector<ShapeCollisionData>& shapes() const { return shapes_; }
@@ -128,8 +119,6 @@ class CollisionScene {
   std::vector<CollisionPair> pairs_;
   std::vector<char> never_active_;
   std::vector<int> solver_pairs_;
-  std::vector<int> lever_begin_;  // one more entry than pairs
-  std::vector<CoordinateLever> levers_;
   std::vector<ShapeCollisionData> shapes_;
   std::vector<std::pair<int, int>> link_shape_ranges_;
   std::shared_ptr<fcl::CollisionGeometryd> object_geometry_;

@@ -25,10 +25,6 @@ struct CollisionSettings {
   /// apart over the joint limits (self_pair_reach.hpp): their row is that constant anyway.
   /// The independent check (exact_signed_distances) still measures every pair.
   bool prune_far_self_pairs = true;
-  /// CollisionEvaluator::evaluate(kin, q, ...) skips a self pair whose last exact lower bound,
-  /// minus how far the joints moved since (link_pair_levers in self_pair_reach.hpp), stays
-  /// above activation_distance: its row is the inactive constant either way.
-  bool motion_bound_skip = true;
 };
 
 }  // namespace frogger

@@ -251,14 +251,13 @@ void validate(const SelfPairReachSettings& s) {
           "self pair reach: max_subdivided_joints must be >= 0, got " + std::to_string(s.max_subdivided_joints));
 }
 
-// The pair's balls, chains, coordinate ranges and lever arms (false: a link has no geometry).
-bool set_up(const RobotModel& robot, int link_a, int link_b, PairProblem& p, std::vector<double>& lo,
-            std::vector<double>& hi) {
+bool prove_far(const RobotModel& robot, int link_a, int link_b, const SelfPairReachSettings& settings) {
   const std::vector<Link>& links = robot.links();
   require(link_a >= 0 && link_b >= 0 && link_a < static_cast<int>(links.size()) &&
               link_b < static_cast<int>(links.size()) && link_a != link_b,
           "self pair reach: link indices " + std::to_string(link_a) + ", " + std::to_string(link_b) +
               " must be distinct links of '" + robot.name() + "'");
+  PairProblem p;
   p.robot = &robot;
   for (const auto& [side, link] : {std::pair<Side*, int>{&p.a, link_a}, std::pair<Side*, int>{&p.b, link_b}}) {
     side->begin.push_back(0);
@@ -267,7 +266,7 @@ bool set_up(const RobotModel& robot, int link_a, int link_b, PairProblem& p, std
       side->begin.push_back(static_cast<int>(side->balls_L.size()));
     }
   }
-  if (p.a.balls_L.empty() || p.b.balls_L.empty()) return false;
+  if (p.a.balls_L.empty() || p.b.balls_L.empty()) return true;  // no geometry: never in contact
 
   const std::vector<int> up_a = ancestors(robot, link_a);
   const std::vector<int> up_b = ancestors(robot, link_b);
@@ -281,14 +280,14 @@ bool set_up(const RobotModel& robot, int link_a, int link_b, PairProblem& p, std
   p.a.joints = chain(robot, link_a, common);
   p.b.joints = chain(robot, link_b, common);
   const int dims = p.dims();
-  lo.assign(static_cast<size_t>(dims), 0.0);
-  hi.assign(static_cast<size_t>(dims), 0.0);
+  std::vector<double> lo(static_cast<size_t>(dims)), hi(static_cast<size_t>(dims));
   for (int d = 0; d < dims; ++d) {
     const int j = d < p.num_a() ? p.a.joints[static_cast<size_t>(d)] : p.b.joints[static_cast<size_t>(d - p.num_a())];
     const Joint& joint = robot.joints()[static_cast<size_t>(j)];
     lo[static_cast<size_t>(d)] = joint.is_actuated_coordinate() ? joint.lower : 0.0;
     hi[static_cast<size_t>(d)] = joint.is_actuated_coordinate() ? joint.upper : 0.0;
   }
+  const double target = settings.cutoff + kProofMargin;
 
   // Lever arm of each coordinate: how far its side's geometry, carried over the full ranges of
   // the joints below it, reaches from the joint (prismatic: 1, the width is a length already).
@@ -311,16 +310,6 @@ bool set_up(const RobotModel& robot, int link_a, int link_b, PairProblem& p, std
       for (Ball& ball : balls) ball = carry(sweep, ball);
     }
   }
-
-  return true;
-}
-
-bool prove_far(const RobotModel& robot, int link_a, int link_b, const SelfPairReachSettings& settings) {
-  PairProblem p;
-  std::vector<double> lo, hi;
-  if (!set_up(robot, link_a, link_b, p, lo, hi)) return true;  // no geometry: never in contact
-  const int dims = p.dims();
-  const double target = settings.cutoff + kProofMargin;
 
   // Quick rejection at sampled configurations (zero-width boxes): the bound there is the
   // smallest any subdivision could reach.
@@ -378,20 +367,6 @@ bool link_pair_never_within(const RobotModel& robot, int link_a, int link_b,
                             const SelfPairReachSettings& settings) {
   validate(settings);
   return prove_far(robot, link_a, link_b, settings);
-}
-
-std::vector<CoordinateLever> link_pair_levers(const RobotModel& robot, int link_a, int link_b) {
-  PairProblem p;
-  std::vector<double> lo, hi;
-  std::vector<CoordinateLever> out;
-  if (!set_up(robot, link_a, link_b, p, lo, hi)) return out;
-  for (int d = 0; d < p.dims(); ++d) {
-    const int j = d < p.num_a() ? p.a.joints[static_cast<size_t>(d)] : p.b.joints[static_cast<size_t>(d - p.num_a())];
-    const Joint& joint = robot.joints()[static_cast<size_t>(j)];
-    if (!joint.is_actuated_coordinate()) continue;
-    out.push_back({joint.q_index, p.lever[static_cast<size_t>(d)] * (1.0 + 1e-12) + kRadiusSlack});
-  }
-  return out;
 }
 
 std::vector<bool> self_pairs_never_within(const RobotModel& robot, const SelfPairReachSettings& settings) {

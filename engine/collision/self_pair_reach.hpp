@@ -61,19 +61,4 @@ std::vector<bool> self_pairs_never_within(const RobotModel& robot, const SelfPai
 bool link_pair_never_within(const RobotModel& robot, int link_a, int link_b,
                             const SelfPairReachSettings& settings);
 
-/// How fast a link pair's distance can change with one coordinate: for every non-fixed joint on
-/// the paths from the pair's lowest common ancestor link to either link, its coordinate in q and
-/// an upper bound `lever` (m per unit of the coordinate) on the speed of any point of that
-/// link's geometry relative to the ancestor when the coordinate alone moves — for a revolute
-/// joint the largest distance from its axis of the link's balls carried over the full ranges of
-/// the joints below it, for a prismatic joint 1. Moving one coordinate at a time, for any two
-/// configurations q, q' within the joint limits
-///     |φ(q') − φ(q)| ≤ Σ_i lever_i |q'_i − q_i|
-/// (φ: the links' distance; both witness sets move by at most their points' path lengths).
-struct CoordinateLever {
-  int coordinate = -1;
-  double lever = 0.0;
-};
-std::vector<CoordinateLever> link_pair_levers(const RobotModel& robot, int link_a, int link_b);
-
 }  // namespace frogger

@@ -186,7 +186,7 @@ void GraspProblem::evaluate_force_closure() {
 }
 
 void GraspProblem::evaluate_collisions() {
-  collision_->evaluate(kinematics_, q_, collision_g_, &collision_dg_dq_);
+  collision_->evaluate(kinematics_, collision_g_, &collision_dg_dq_);
   // c_k = d_k − min(φ_k, a) = −g_k ≤ 0, for the pairs that can become active.
   const std::vector<int>& rows = collision_row_pairs();
   const int first = collision_row();
