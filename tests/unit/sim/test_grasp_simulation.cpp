@@ -238,13 +238,17 @@ TEST(GraspSimulation, PapersStartAndTrajectory) {
   spec.options.shake_fade_s = 0.0;
   spec.options.base_speed_limit_m_s = 0.1;
   spec.options.seed = 3;
+  // A short lift and hold (two pickups in a unit test that also runs under ASan).
+  spec.options.lift_time_s = 0.6;
+  spec.options.shake_time_s = 0.35;
+  spec.options.hold_time_s = 0.2;
   const GraspSimulationResult a = simulate_grasp(SimScene(spec));
   // Nothing ran before the protocol: the "after closing" diagnostics are those at q*.
   EXPECT_EQ(a.squeeze_drift_m, 0.0);
   EXPECT_EQ(a.penetration_m, a.initial_penetration_m);
   EXPECT_EQ(a.fingertips_in_contact, 4);
   if (a.shaky_pickup.success) {
-    EXPECT_NEAR(a.simulated_time_s, 0.5 + 2.0 + 1.0, 0.005);  // still, lift, hold: no closing
+    EXPECT_NEAR(a.simulated_time_s, 0.5 + 0.6 + 0.2, 0.005);  // still, lift, hold: no closing
   } else {
     EXPECT_NE(a.shaky_pickup.failed_phase, "gravity");  // full gravity from the start: no ramp phase
     EXPECT_NE(a.shaky_pickup.failed_phase, "unstable");
