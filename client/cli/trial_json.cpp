@@ -97,6 +97,8 @@ nlohmann::json solve_record_json(const SolveRecord& s) {
           {"evaluations", s.evaluations},
           {"constraint_evaluations", s.constraint_evaluations},
           {"feasible", s.feasible},
+          {"first_violated", s.first_violated},
+          {"normalized_min_weight", number_json(s.normalized_min_weight)},
           {"sample_time_s", number_json(s.sample_time_s)},
           {"solve_time_s", number_json(s.solve_time_s)},
           {"validation_time_s", number_json(s.validation_time_s)},

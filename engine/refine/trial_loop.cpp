@@ -71,6 +71,8 @@ TrialResult run_trial(RefineWorkspace& workspace, const HeuristicSampler& sample
     record.evaluations = trial.result.evaluations;
     record.constraint_evaluations = trial.result.constraint_evaluations;
     record.feasible = trial.result.feasible();
+    record.first_violated = trial.result.evaluation.first_violated;
+    record.normalized_min_weight = trial.result.evaluation.normalized_min_weight;
     record.sample_time_s = trial.sample_times_s.back();
     record.solve_time_s = trial.result.solve_time_s;
     record.validation_time_s = trial.result.validation_time_s;

@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "refine/refine_result.hpp"
@@ -21,6 +22,10 @@ struct SolveRecord {
   int evaluations = 0;
   int constraint_evaluations = 0;
   bool feasible = false;
+  /// The check at its q*: the first constraint group out of tolerance (empty when feasible) ...
+  std::string first_violated;
+  /// ... and m·l* there (kFailedNormalizedMinWeight when the LP had no solution).
+  double normalized_min_weight = 0.0;
   double sample_time_s = 0.0;      ///< drawing its initial guess
   double solve_time_s = 0.0;       ///< SLSQP wall time
   double validation_time_s = 0.0;  ///< independent check

@@ -73,6 +73,12 @@ TEST(SolveProfile, TrialRecordsEverySolve) {
       EXPECT_EQ(s.solve_time_s + s.validation_time_s, trial.solve_times_s[j]);
       EXPECT_LE(s.iterations, s.evaluations);
       EXPECT_GE(s.timings.nlopt_s, 0.0);
+      // Every solve but a trial's last was infeasible and says which group failed first.
+      if (j + 1 < trial.solves.size()) {
+        EXPECT_FALSE(s.feasible);
+        EXPECT_FALSE(s.first_violated.empty());
+      }
+      EXPECT_EQ(s.feasible, s.first_violated.empty());
       sum += s.sample_time_s + s.timings.setup_s + s.solve_time_s + s.validation_time_s;
     }
     EXPECT_LE(sum, trial.total_time_s);
@@ -81,6 +87,8 @@ TEST(SolveProfile, TrialRecordsEverySolve) {
     EXPECT_EQ(last.evaluations, trial.result.evaluations);
     EXPECT_EQ(last.constraint_evaluations, trial.result.constraint_evaluations);
     EXPECT_EQ(last.feasible, trial.result.feasible());
+    EXPECT_EQ(last.first_violated, trial.result.evaluation.first_violated);
+    EXPECT_EQ(last.normalized_min_weight, trial.result.evaluation.normalized_min_weight);
   }
 }
 
