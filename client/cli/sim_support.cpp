@@ -144,6 +144,7 @@ nlohmann::json sim_options_json(const SimOptions& o) {
           {"controller_regularization", o.controller_regularization},
           {"controller_torque_slack_penalty", o.controller_torque_slack_penalty},
           {"controller_hand_gravity", o.controller_hand_gravity},
+          {"controller_retract_initial_overlap", o.controller_retract_initial_overlap},
           {"squeeze_depth_m", o.squeeze_depth_m},
           {"squeeze_time_s", o.squeeze_time_s},
           {"settle_time_s", o.settle_time_s},

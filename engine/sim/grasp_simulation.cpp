@@ -47,6 +47,43 @@ double deepest_hand_object_penetration(const SimScene& scene, const mjData& data
   return deepest;
 }
 
+}  // namespace
+
+Eigen::VectorXd fingertip_overlaps(const SimScene& scene, const mjData& data) {
+  const mjModel& model = scene.model();
+  const RobotModel& robot = *scene.spec().robot;
+  Eigen::VectorXd depth = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(robot.fingertips().size()));
+  for (Eigen::Index i = 0; i < depth.size(); ++i) {
+    const int tip_body = scene.robot_bodies()[static_cast<size_t>(robot.fingertips()[static_cast<size_t>(i)].link)];
+    for (int k = 0; k < data.ncon; ++k) {
+      const int b1 = model.geom_bodyid[data.contact[k].geom1];
+      const int b2 = model.geom_bodyid[data.contact[k].geom2];
+      if ((b1 == tip_body && b2 == scene.object_body()) || (b2 == tip_body && b1 == scene.object_body())) {
+        depth[i] = std::max(depth[i], -data.contact[k].dist);
+      }
+    }
+  }
+  return depth;
+}
+
+void retract_initial_overlap(const SimScene& scene, mjData& data) {
+  const SimSceneSpec& spec = scene.spec();
+  constexpr int kPasses = 4;           // the linearization refined
+  constexpr double kClearance = 1e-4;  // m, beyond the measured overlap
+  Eigen::VectorXd q = spec.q;
+  for (int pass = 0; pass < kPasses; ++pass) {
+    mj_forward(&scene.model(), &data);
+    const Eigen::VectorXd overlap = fingertip_overlaps(scene, data);
+    if (overlap.maxCoeff() <= 0.0) break;
+    const Eigen::VectorXd depths = (overlap.array() > 0.0).select(-(overlap.array() + kClearance), 0.0);
+    q = squeeze_configuration(*spec.robot, q, spec.R_ref, *spec.object, spec.X_WO, depths);
+    scene.set_configuration(data, q, spec.R_ref);
+  }
+  mj_forward(&scene.model(), &data);
+}
+
+namespace {
+
 // One simulated episode on its own mjData. Gravity acts through external forces at centres of
 // mass, so the shared model is never modified: on the object always; on the hand links the
 // fingers move only under the grasp controller (which compensates it, as the paper's does);
@@ -59,6 +96,7 @@ class Episode {
         should_stop_(should_stop) {
     const SimSceneSpec& spec = scene.spec();
     if (spec.options.pickup_controller == PickupController::kGraspController) {
+      if (spec.options.controller_retract_initial_overlap) retract_initial_overlap(scene, *data_);
       controller_ = std::make_unique<GraspController>(scene);
       controller_->hold_current_pose(*data_);  // until the grasp has settled
     } else {

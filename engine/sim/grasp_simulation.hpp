@@ -87,4 +87,15 @@ GraspSimulationResult simulate_grasp(const SimScene& scene, const SimulationStop
 /// The squeeze phase alone, leaving `data` settled with gravity off (for pictures).
 void squeeze_and_settle(const SimScene& scene, mjData& data);
 
+/// Deepest overlap (m, ≥ 0) of each fingertip's link with the object among data's contacts
+/// (mj_forward's), one entry per fingertip of the scene's robot.
+Eigen::VectorXd fingertip_overlaps(const SimScene& scene, const mjData& data);
+
+/// SimOptions::controller_retract_initial_overlap: `data` (the scene at q*) gets hand joints
+/// with no fingertip overlapping the object: each overlapping fingertip backed off along its
+/// contact normal by its overlap + 0.1 mm (squeeze_configuration with negative depths, over up
+/// to four passes as the linearization allows). The base, an arm and the object stay; ends
+/// with mj_forward.
+void retract_initial_overlap(const SimScene& scene, mjData& data);
+
 }  // namespace frogger

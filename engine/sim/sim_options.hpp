@@ -113,6 +113,12 @@ struct SimOptions {
   /// Gravity also acts on the hand links the fingers move (their weight, compensated by the
   /// controller); the base and an arm are held by the kinematic base target either way.
   bool controller_hand_gravity = true;
+  /// The closing starts with each fingertip just touching: a fingertip whose geometry MuJoCo
+  /// finds overlapping the object at q* (the planned d_pen and tolerances, the simulator's
+  /// convex pieces) is first moved back along its contact normal by that overlap (hand joints,
+  /// damped least squares, a few passes), so the ramped contact forces press it in instead of
+  /// the stiff contact's reaction kicking a light object away. q* stays the null-space target.
+  bool controller_retract_initial_overlap = false;
 
   // --- Squeeze (both tests start with it) ----------------------------------------------------
   /// Servo squeeze: fingertip targets pushed this far into the object along the inward contact

@@ -17,6 +17,16 @@ namespace frogger {
 Eigen::VectorXd squeeze_configuration(const RobotModel& robot, const Eigen::Ref<const Eigen::VectorXd>& q,
                                       const Eigen::Matrix3d& R_ref, const ObjectModel& object,
                                       const Eigen::Isometry3d& X_WO, double depth) {
+  return squeeze_configuration(robot, q, R_ref, object, X_WO,
+                               Eigen::VectorXd::Constant(static_cast<Eigen::Index>(robot.fingertips().size()), depth));
+}
+
+Eigen::VectorXd squeeze_configuration(const RobotModel& robot, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                      const Eigen::Matrix3d& R_ref, const ObjectModel& object,
+                                      const Eigen::Isometry3d& X_WO, const Eigen::Ref<const Eigen::VectorXd>& depths) {
+  require(depths.size() == static_cast<Eigen::Index>(robot.fingertips().size()),
+          "squeeze_configuration: depths has " + std::to_string(depths.size()) + " entries, robot has " +
+              std::to_string(robot.fingertips().size()) + " fingertips");
   require(q.size() == robot.nq(), "squeeze_configuration: q has " + std::to_string(q.size()) +
                                       " entries, robot has nq = " + std::to_string(robot.nq()));
   KinematicsData kinematics(robot);
@@ -30,7 +40,7 @@ Eigen::VectorXd squeeze_configuration(const RobotModel& robot, const Eigen::Ref<
   }
   const auto n = static_cast<Eigen::Index>(columns.size());
   const auto nc = static_cast<Eigen::Index>(robot.fingertips().size());
-  if (n == 0 || depth == 0.0) return q;
+  if (n == 0 || depths.isZero(0.0)) return q;
 
   // Rows: 3 per fingertip (the push), then the couplings with a heavy weight (A Δq = 0).
   const auto nr = static_cast<Eigen::Index>(robot.couplings().size());
@@ -47,7 +57,7 @@ Eigen::VectorXd squeeze_configuration(const RobotModel& robot, const Eigen::Ref<
     const Eigen::Vector3d n_W = -(X_WO.linear() * sdf.gradient).normalized();  // inward
     point_jacobian(robot, kinematics, tip.link, tip.p_LC, J_tip);
     for (Eigen::Index k = 0; k < n; ++k) J.block<3, 1>(3 * i, k) = J_tip.col(columns[static_cast<size_t>(k)]);
-    dx.segment<3>(3 * i) = depth * n_W;
+    dx.segment<3>(3 * i) = depths[i] * n_W;
   }
   constexpr double kCouplingWeight = 100.0;
   for (Eigen::Index r = 0; r < nr; ++r) {

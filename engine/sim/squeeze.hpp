@@ -19,4 +19,10 @@ Eigen::VectorXd squeeze_configuration(const RobotModel& robot, const Eigen::Ref<
                                       const Eigen::Matrix3d& R_ref, const ObjectModel& object,
                                       const Eigen::Isometry3d& X_WO, double depth);
 
+/// The same with a depth per fingertip (nc entries; a negative depth moves that fingertip's
+/// contact point out of the object along its outward normal). InputError for a wrong size.
+Eigen::VectorXd squeeze_configuration(const RobotModel& robot, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                      const Eigen::Matrix3d& R_ref, const ObjectModel& object,
+                                      const Eigen::Isometry3d& X_WO, const Eigen::Ref<const Eigen::VectorXd>& depths);
+
 }  // namespace frogger

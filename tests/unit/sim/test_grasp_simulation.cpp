@@ -18,6 +18,7 @@
 #include "common/error.hpp"
 #include "sim/grasp_controller.hpp"
 #include "sim/grasp_simulation.hpp"
+#include "sim/squeeze.hpp"
 
 namespace frogger {
 namespace {
@@ -222,6 +223,56 @@ TEST(GraspSimulation, SameSeedSameOutcome) {
   spec.options.seed = 4;  // other shake phases: another trajectory
   const GraspSimulationResult c = simulate_grasp(SimScene(spec));
   EXPECT_NE(a.shaky_pickup.max_translation_m, c.shaky_pickup.max_translation_m);
+}
+
+// SimOptions::controller_retract_initial_overlap: the sphere grasp with every fingertip pushed
+// 3 mm into the ball starts, after the retraction, with no fingertip overlapping it (MuJoCo's
+// own contact distances are the oracle) and each planned contact point just outside the
+// surface (our SDF; within 2 mm, since c_i is not the tip sphere's deepest point); only hand
+// joints moved. With the option on, the pushed-in grasp still holds.
+TEST(GraspSimulation, RetractionStartsTheFingertipsTouching) {
+  const SphereGrasp& g = sphere_grasp();
+  ASSERT_TRUE(g.result.feasible());
+  const Eigen::VectorXd q_in =
+      squeeze_configuration(*g.robot, g.result.q, g.result.R_ref, *g.object, Eigen::Isometry3d::Identity(), 0.003);
+  SimSceneSpec spec = spec_for(g, q_in);
+  spec.options.run_gravity_test = false;
+  const SimScene scene(spec);
+  MjDataPtr data = scene.make_data();
+  const Eigen::VectorXd before = fingertip_overlaps(scene, *data);
+  ASSERT_EQ(before.size(), 4);
+  EXPECT_GT(before.minCoeff(), 2e-3);  // every tip sunk about 3 mm
+  const Eigen::VectorXd qpos_before = Eigen::Map<const Eigen::VectorXd>(data->qpos, scene.model().nq);
+  retract_initial_overlap(scene, *data);
+  EXPECT_LE(fingertip_overlaps(scene, *data).maxCoeff(), 0.0);
+  SdfQueryOptions sdf_options;
+  sdf_options.hessian = HessianMethod::kNone;
+  SdfResult sdf;
+  for (int i = 0; i < 4; ++i) {
+    g.object->query(scene.fingertip_position(*data, i), sdf_options, sdf);
+    EXPECT_GT(sdf.distance, -2e-4) << "fingertip " << i;
+    EXPECT_LT(sdf.distance, 2e-3) << "fingertip " << i;  // c_i lies off the sphere's deepest point
+  }
+  // The base (the free root and its target) and the object did not move; hand joints did.
+  const RobotModel& robot = *g.robot;
+  double hand_motion = 0.0;
+  for (int c = 0; c < robot.nq(); ++c) {
+    const int adr = scene.coordinate_qpos(c);
+    if (adr < 0) continue;
+    if (scene.coordinate_actuator(c) >= 0) {
+      hand_motion = std::max(hand_motion, std::abs(data->qpos[adr] - qpos_before[adr]));
+    } else {
+      EXPECT_EQ(data->qpos[adr], qpos_before[adr]) << "coordinate " << c;
+    }
+  }
+  EXPECT_GT(hand_motion, 1e-3);
+  const Eigen::Isometry3d X_WO = scene.object_pose(*data);
+  EXPECT_LT((X_WO.translation() - spec.X_WO.translation()).norm(), 1e-12);
+
+  spec.options.controller_retract_initial_overlap = true;
+  const GraspSimulationResult r = simulate_grasp(SimScene(spec));
+  EXPECT_EQ(r.fingertips_in_contact, 4);
+  EXPECT_TRUE(r.shaky_pickup.success) << "failed in " << r.shaky_pickup.failed_phase;
 }
 
 }  // namespace
