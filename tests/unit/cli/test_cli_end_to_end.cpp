@@ -208,6 +208,13 @@ TEST(FroggerBench, BothMethodsOnOneObjectWriteTheSummarySchema) {
     EXPECT_EQ(trial["converged"].get<bool>(), within_default_tolerances(trial["violations"]));
     EXPECT_LE(trial["num_solves"].get<int>(), 4);  // --max-solves
     EXPECT_EQ(trial["solve_times_s"].size(), trial["num_solves"].get<std::size_t>());
+    // Each solve says which constraint group its q* failed first ("" when feasible).
+    ASSERT_EQ(trial["solves"].size(), trial["num_solves"].get<std::size_t>());
+    for (const nlohmann::json& solve : trial["solves"]) {
+      EXPECT_EQ(solve["first_violated"].get<std::string>().empty(), solve["feasible"].get<bool>());
+      EXPECT_TRUE(solve.contains("normalized_min_weight"));
+    }
+    EXPECT_EQ(trial["solves"].back()["first_violated"], trial["first_violated"]);
   }
   fs::remove(json_path);
 }
@@ -318,8 +325,16 @@ TEST(FroggerBench, BrokenObjectsAreRecordedAndTheRunGoesOn) {
 }
 
 TEST(FroggerBench, BadInputExitsWithStatusTwo) {
-  for (const std::string arguments : {"--methods frogger,newton", "--objects /no/such/dir", "--robot nope",
-                                      "--trials 0", "--objects builtin:nothing"}) {
+  std::vector<std::string> bad = {"--methods frogger,newton", "--objects /no/such/dir", "--robot nope",
+                                  "--trials 0", "--objects builtin:nothing"};
+#ifdef FROGGER_BENCH_WITH_SIM
+  // --sim-set: an unknown field, a value that is no number or no boolean, one validation refuses.
+  for (const char* setting : {"no_such_option=1", "controller_null_stiffness=stiff", "controller_null_stiffness=-1",
+                              "run_gravity_test=maybe", "controller_null_stiffness"}) {
+    bad.push_back(std::string("--simulate --sim-set ") + setting);
+  }
+#endif
+  for (const std::string& arguments : bad) {
     SCOPED_TRACE(arguments);
     const RunResult r = run(std::string(FROGGER_BENCH_BINARY) + " " + arguments);
     EXPECT_EQ(r.exit_status, 2) << r.output;
