@@ -1,5 +1,8 @@
 #include "sim_support.hpp"
 
+#include <map>
+#include <stdexcept>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -209,6 +212,86 @@ SavedResults load_saved_results(const std::string& path, const std::string& robo
     throw InputError(path + ": unexpected content (" + e.what() + ")");
   }
   return saved;
+}
+
+void apply_sim_option(SimOptions& options, const std::string& assignment, const std::string& flag) {
+  const std::size_t equals = assignment.find('=');
+  require(equals != std::string::npos && equals > 0, flag + ": '" + assignment + "' is not NAME=VALUE");
+  const std::string name = assignment.substr(0, equals);
+  const std::string value = assignment.substr(equals + 1);
+  static const std::map<std::string, double SimOptions::*> doubles = {
+      {"timestep_s", &SimOptions::timestep_s},
+      {"friction_coefficient", &SimOptions::friction_coefficient},
+      {"torsional_friction_m", &SimOptions::torsional_friction_m},
+      {"impratio", &SimOptions::impratio},
+      {"contact_time_constant_s", &SimOptions::contact_time_constant_s},
+      {"link_density", &SimOptions::link_density},
+      {"joint_damping", &SimOptions::joint_damping},
+      {"joint_armature", &SimOptions::joint_armature},
+      {"base_weld_time_constant_s", &SimOptions::base_weld_time_constant_s},
+      {"squeeze_time_s", &SimOptions::squeeze_time_s},
+      {"settle_time_s", &SimOptions::settle_time_s},
+      {"gravity_ramp_s", &SimOptions::gravity_ramp_s},
+      {"rest_time_s", &SimOptions::rest_time_s},
+      {"shake_translation_m", &SimOptions::shake_translation_m},
+      {"shake_fade_s", &SimOptions::shake_fade_s},
+      {"max_rotation_rad", &SimOptions::max_rotation_rad},
+      {"base_speed_limit_m_s", &SimOptions::base_speed_limit_m_s},
+      {"base_tracking_frequency_hz", &SimOptions::base_tracking_frequency_hz},
+      {"base_tracking_damping_ratio", &SimOptions::base_tracking_damping_ratio},
+      {"controller_min_normal_force_n", &SimOptions::controller_min_normal_force_n},
+      {"controller_light_min_normal_force_n", &SimOptions::controller_light_min_normal_force_n},
+      {"controller_light_object_mass_kg", &SimOptions::controller_light_object_mass_kg},
+      {"controller_min_normal_force_load_factor", &SimOptions::controller_min_normal_force_load_factor},
+      {"controller_position_stiffness", &SimOptions::controller_position_stiffness},
+      {"controller_position_damping", &SimOptions::controller_position_damping},
+      {"controller_rotation_stiffness", &SimOptions::controller_rotation_stiffness},
+      {"controller_rotation_damping", &SimOptions::controller_rotation_damping},
+      {"controller_torque_weight_length_m", &SimOptions::controller_torque_weight_length_m},
+      {"controller_null_stiffness", &SimOptions::controller_null_stiffness},
+      {"controller_null_damping", &SimOptions::controller_null_damping},
+      {"controller_pinv_damping_m", &SimOptions::controller_pinv_damping_m}};
+  static const std::map<std::string, bool SimOptions::*> booleans = {
+      {"elliptic_cones", &SimOptions::elliptic_cones},
+      {"run_gravity_test", &SimOptions::run_gravity_test},
+      {"paper_start", &SimOptions::paper_start},
+      {"linear_lift", &SimOptions::linear_lift},
+      {"shake_phases_from_time", &SimOptions::shake_phases_from_time},
+      {"controller_hand_gravity", &SimOptions::controller_hand_gravity},
+      {"controller_base_acceleration_feedforward", &SimOptions::controller_base_acceleration_feedforward},
+      {"controller_damp_world_velocity", &SimOptions::controller_damp_world_velocity},
+      {"controller_retract_initial_overlap", &SimOptions::controller_retract_initial_overlap}};
+  static const std::map<std::string, int SimOptions::*> integers = {
+      {"contact_dimension", &SimOptions::contact_dimension},
+      {"base_trajectory_knots", &SimOptions::base_trajectory_knots}};
+  const std::string where = flag + " " + name + ": '" + value + "' ";
+  // The whole value must be the number (std::stod / std::stoi throw std::logic_error's
+  // invalid_argument or out_of_range on anything else).
+  const auto whole = [&](auto convert) {
+    std::size_t used = 0;
+    decltype(convert(value, &used)) number{};
+    try {
+      number = convert(value, &used);
+    } catch (const std::logic_error&) {
+      used = 0;
+    }
+    require(used > 0 && used == value.size(), where + "is not a number");
+    return number;
+  };
+  if (const auto d = doubles.find(name); d != doubles.end()) {
+    options.*(d->second) = whole([](const std::string& v, std::size_t* used) { return std::stod(v, used); });
+  } else if (const auto b = booleans.find(name); b != booleans.end()) {
+    require(value == "true" || value == "false", where + "is not true or false");
+    options.*(b->second) = value == "true";
+  } else if (const auto i = integers.find(name); i != integers.end()) {
+    options.*(i->second) = whole([](const std::string& v, std::size_t* used) { return std::stoi(v, used); });
+  } else {
+    std::string known;
+    for (const auto& entry : doubles) known += " " + entry.first;
+    for (const auto& entry : booleans) known += " " + entry.first;
+    for (const auto& entry : integers) known += " " + entry.first;
+    throw InputError(flag + ": '" + name + "' is not a settable SimOptions field (known:" + known + ")");
+  }
 }
 
 }  // namespace frogger::cli

@@ -36,6 +36,12 @@ nlohmann::json simulation_json(const GraspSimulationResult& result);
 /// The options that define the protocol, for reports.
 nlohmann::json sim_options_json(const SimOptions& options);
 
+/// `--sim-option NAME=VALUE` of the benchmarks: sets one numeric or boolean SimOptions field by
+/// its C++ name (the names of sim_options_json), for ablations without a flag per option. An
+/// unknown name (the message lists the known ones) or a malformed value is an InputError naming
+/// `flag`; the ranges are validate_sim_options' to check.
+void apply_sim_option(SimOptions& options, const std::string& assignment, const std::string& flag = "--sim-option");
+
 /// What `frogger refine --json` wrote: the robot (builtin name or hand spec path as recorded,
 /// or `robot_override` when given), the object rebuilt from its spec and scale, X_WO, trials.
 struct SavedResults {

@@ -78,73 +78,6 @@ struct Options {
   std::vector<std::string> sim_options;  // NAME=VALUE, applied last (README "Calibration")
 };
 
-#ifdef FROGGER_WITH_SIM
-// `--sim-option NAME=VALUE`: the SimOptions fields an experiment on the paper's pickup varies,
-// by their C++ names. InputError naming the flag for an unknown name or a malformed value.
-void apply_sim_option(SimOptions& sim, const std::string& assignment) {
-  const size_t eq = assignment.find('=');
-  require(eq != std::string::npos && eq > 0, "--sim-option: '" + assignment + "' is not NAME=VALUE");
-  const std::string name = assignment.substr(0, eq), value = assignment.substr(eq + 1);
-  const std::map<std::string, double SimOptions::*> doubles = {
-      {"timestep_s", &SimOptions::timestep_s},
-      {"friction_coefficient", &SimOptions::friction_coefficient},
-      {"impratio", &SimOptions::impratio},
-      {"contact_time_constant_s", &SimOptions::contact_time_constant_s},
-      {"link_density", &SimOptions::link_density},
-      {"joint_damping", &SimOptions::joint_damping},
-      {"joint_armature", &SimOptions::joint_armature},
-      {"base_weld_time_constant_s", &SimOptions::base_weld_time_constant_s},
-      {"controller_null_stiffness", &SimOptions::controller_null_stiffness},
-      {"controller_pinv_damping_m", &SimOptions::controller_pinv_damping_m},
-      {"squeeze_time_s", &SimOptions::squeeze_time_s},
-      {"settle_time_s", &SimOptions::settle_time_s},
-      {"gravity_ramp_s", &SimOptions::gravity_ramp_s},
-      {"rest_time_s", &SimOptions::rest_time_s},
-      {"shake_translation_m", &SimOptions::shake_translation_m},
-      {"shake_fade_s", &SimOptions::shake_fade_s},
-      {"max_rotation_rad", &SimOptions::max_rotation_rad},
-      {"base_speed_limit_m_s", &SimOptions::base_speed_limit_m_s},
-      {"base_tracking_frequency_hz", &SimOptions::base_tracking_frequency_hz},
-      {"base_tracking_damping_ratio", &SimOptions::base_tracking_damping_ratio}};
-  const std::map<std::string, bool SimOptions::*> bools = {
-      {"elliptic_cones", &SimOptions::elliptic_cones},
-      {"controller_hand_gravity", &SimOptions::controller_hand_gravity},
-      {"paper_start", &SimOptions::paper_start},
-      {"linear_lift", &SimOptions::linear_lift},
-      {"shake_phases_from_time", &SimOptions::shake_phases_from_time}};
-  const std::map<std::string, int SimOptions::*> ints = {{"contact_dimension", &SimOptions::contact_dimension},
-                                                         {"base_trajectory_knots", &SimOptions::base_trajectory_knots}};
-  const std::string where = "--sim-option " + name + ": ";
-  // The whole value must be a number (std::stod / std::stoi throw invalid_argument or
-  // out_of_range, the base of InputError too: so nothing else is inside the try).
-  const auto parse = [&](auto convert) {
-    size_t used = 0;
-    bool ok = true;
-    decltype(convert(value, &used)) result{};
-    try {
-      result = convert(value, &used);
-    } catch (const std::logic_error&) {
-      ok = false;
-    }
-    require(ok && used == value.size(), where + "'" + value + "' is not a number");
-    return result;
-  };
-  if (const auto d = doubles.find(name); d != doubles.end()) {
-    sim.*(d->second) = parse([](const std::string& v, size_t* used) { return std::stod(v, used); });
-  } else if (const auto b = bools.find(name); b != bools.end()) {
-    require(value == "true" || value == "false", where + "'" + value + "' is not true or false");
-    sim.*(b->second) = value == "true";
-  } else if (const auto i = ints.find(name); i != ints.end()) {
-    sim.*(i->second) = parse([](const std::string& v, size_t* used) { return std::stoi(v, used); });
-  } else {
-    std::string known;
-    for (const auto& entry : doubles) known += " " + entry.first;
-    for (const auto& entry : bools) known += " " + entry.first;
-    for (const auto& entry : ints) known += " " + entry.first;
-    throw InputError("--sim-option: unknown option '" + name + "' (known:" + known + ")");
-  }
-}
-#endif
 
 std::vector<std::string> split(const std::string& text) {
   std::vector<std::string> parts;
@@ -323,7 +256,7 @@ void run_object(const Options& o, const RobotModelPtr& robot, const std::string&
             sim.run_gravity_test = o.gravity_test;
             sim.controller_damp_world_velocity = o.damp_world_velocity;
             sim.seed = o.sim_seed;
-            for (const std::string& assignment : o.sim_options) apply_sim_option(sim, assignment);
+            for (const std::string& assignment : o.sim_options) cli::apply_sim_option(sim, assignment);
             std::unique_ptr<SimScene> scene;
             {
               const std::lock_guard<std::mutex> lock(compile_mutex);
@@ -503,7 +436,7 @@ int run(const Options& o) {
     // Bad --sim-option input stops the run before any grasp (exit 2), and the options are recorded.
     SimOptions sim;
     sim.pickup_controller = parse_pickup_controller(o.pickup_controller, "--pickup-controller");
-    for (const std::string& assignment : o.sim_options) apply_sim_option(sim, assignment);
+    for (const std::string& assignment : o.sim_options) cli::apply_sim_option(sim, assignment);
     validate_sim_options(sim);
     sim_record = cli::sim_options_json(sim);  // the controller's μ is each method's own
   }

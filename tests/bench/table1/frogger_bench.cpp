@@ -5,11 +5,11 @@
 //   frogger-bench --robot allegro_rh --objects builtin --trials 20 --methods frogger,wu
 //                 --seed 0 --time-limit 60 --threads 1 --json table1.json [--simulate] [--render DIR]
 //                 [--edge-margin R] [--fingertip-penetration D] [--squeeze-time S] [--object-table-contact]
-//                 [--retract-initial-overlap true|false] [--sim-set NAME=VALUE ...]
+//                 [--retract-initial-overlap true|false] [--sim-option NAME=VALUE ...]
 //
 // --simulate adds the pick-success columns (MuJoCo shaky pickup and six-gravity test of every
 // converged trial's grasp); --render DIR writes DIR/<object>_<method>.png of the grasp with
-// the highest m·l* per object and method. Both need a build with MuJoCo. --sim-set sets one
+// the highest m·l* per object and method. Both need a build with MuJoCo. --sim-option sets one
 // numeric or boolean SimOptions field by name (repeatable; for ablations). Each converged
 // trial's record carries its contacts' edge-margin values at r = 4 mm ("edge_margin_4mm") and,
 // simulated, the simulation's diagnostics; classify_failures.py sorts the drops by cause.
@@ -90,7 +90,7 @@ struct BenchOptions {
   double squeeze_time_s = SimOptions{}.squeeze_time_s;
   bool object_table_contact = SimOptions{}.object_table_contact;
   bool retract_initial_overlap = SimOptions{}.controller_retract_initial_overlap;
-  std::vector<std::string> sim_settings;  // --sim-set NAME=VALUE
+  std::vector<std::string> sim_settings;  // --sim-option NAME=VALUE
 #endif
 };
 
@@ -316,66 +316,6 @@ std::vector<std::string> split_methods(const std::string& list) {
   return methods;
 }
 
-#ifdef FROGGER_WITH_SIM
-// --sim-set NAME=VALUE: one numeric or boolean SimOptions field by its name (the names of the
-// report's options.simulation), for ablations without a flag per option; validated with the
-// rest by validate_sim_options.
-void apply_sim_setting(const std::string& setting, SimOptions& options) {
-  const std::size_t equals = setting.find('=');
-  require(equals != std::string::npos && equals > 0, "--sim-set: '" + setting + "' is not NAME=VALUE");
-  const std::string name = setting.substr(0, equals);
-  const std::string value = setting.substr(equals + 1);
-  static const std::vector<std::pair<const char*, double SimOptions::*>> doubles = {
-      {"controller_min_normal_force_n", &SimOptions::controller_min_normal_force_n},
-      {"controller_light_min_normal_force_n", &SimOptions::controller_light_min_normal_force_n},
-      {"controller_light_object_mass_kg", &SimOptions::controller_light_object_mass_kg},
-      {"controller_min_normal_force_load_factor", &SimOptions::controller_min_normal_force_load_factor},
-      {"controller_position_stiffness", &SimOptions::controller_position_stiffness},
-      {"controller_position_damping", &SimOptions::controller_position_damping},
-      {"controller_rotation_stiffness", &SimOptions::controller_rotation_stiffness},
-      {"controller_rotation_damping", &SimOptions::controller_rotation_damping},
-      {"controller_torque_weight_length_m", &SimOptions::controller_torque_weight_length_m},
-      {"controller_null_stiffness", &SimOptions::controller_null_stiffness},
-      {"controller_null_damping", &SimOptions::controller_null_damping},
-      {"settle_time_s", &SimOptions::settle_time_s},
-      {"contact_time_constant_s", &SimOptions::contact_time_constant_s},
-      {"joint_damping", &SimOptions::joint_damping},
-      {"joint_armature", &SimOptions::joint_armature},
-      {"torsional_friction_m", &SimOptions::torsional_friction_m}};
-  static const std::vector<std::pair<const char*, bool SimOptions::*>> flags = {
-      {"controller_base_acceleration_feedforward", &SimOptions::controller_base_acceleration_feedforward},
-      {"controller_damp_world_velocity", &SimOptions::controller_damp_world_velocity},
-      {"controller_retract_initial_overlap", &SimOptions::controller_retract_initial_overlap},
-      {"run_gravity_test", &SimOptions::run_gravity_test}};
-  for (const auto& [field, member] : doubles) {
-    if (name != field) continue;
-    std::size_t used = 0;
-    double number = 0.0;
-    try {
-      number = std::stod(value, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    require(used == value.size() && used > 0, "--sim-set " + name + ": '" + value + "' is not a number");
-    options.*member = number;
-    return;
-  }
-  for (const auto& [field, member] : flags) {
-    if (name != field) continue;
-    require(value == "true" || value == "false", "--sim-set " + name + ": '" + value + "' is not true or false");
-    options.*member = value == "true";
-    return;
-  }
-  if (name == "contact_dimension") {
-    require(value == "1" || value == "3" || value == "4" || value == "6",
-            "--sim-set contact_dimension: '" + value + "' is not 1, 3, 4 or 6");
-    options.contact_dimension = std::stoi(value);
-    return;
-  }
-  throw InputError("--sim-set: '" + name + "' is not a settable SimOptions field");
-}
-#endif
-
 int run_bench(const BenchOptions& o) {
   const std::vector<std::string> methods = split_methods(o.methods);
   const HessianMethod hessian = parse_hessian(o.hessian);
@@ -402,7 +342,7 @@ int run_bench(const BenchOptions& o) {
   sim_options.squeeze_time_s = o.squeeze_time_s;
   sim_options.object_table_contact = o.object_table_contact;
   sim_options.controller_retract_initial_overlap = o.retract_initial_overlap;
-  for (const std::string& setting : o.sim_settings) apply_sim_setting(setting, sim_options);
+  for (const std::string& setting : o.sim_settings) cli::apply_sim_option(sim_options, setting);
   validate_sim_options(sim_options);
 #endif
   RefineOptions base_options;
@@ -691,7 +631,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--object-table-contact", options.object_table_contact,
                "The object collides with the table in the simulation (off: as the paper's scene)");
-  app.add_option("--sim-set", options.sim_settings,
+  app.add_option("--sim-option", options.sim_settings,
                  "NAME=VALUE: set a numeric or boolean SimOptions field (repeatable), e.g. "
                  "controller_min_normal_force_n=2");
   app.add_option("--retract-initial-overlap", options.retract_initial_overlap,

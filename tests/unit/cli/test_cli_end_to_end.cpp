@@ -328,10 +328,10 @@ TEST(FroggerBench, BadInputExitsWithStatusTwo) {
   std::vector<std::string> bad = {"--methods frogger,newton", "--objects /no/such/dir", "--robot nope",
                                   "--trials 0", "--objects builtin:nothing"};
 #ifdef FROGGER_BENCH_WITH_SIM
-  // --sim-set: an unknown field, a value that is no number or no boolean, one validation refuses.
+  // --sim-option: an unknown field, a value that is no number or no boolean, one validation refuses.
   for (const char* setting : {"no_such_option=1", "controller_null_stiffness=stiff", "controller_null_stiffness=-1",
                               "run_gravity_test=maybe", "controller_null_stiffness"}) {
-    bad.push_back(std::string("--simulate --sim-set ") + setting);
+    bad.push_back(std::string("--simulate --sim-option ") + setting);
   }
 #endif
   for (const std::string& arguments : bad) {
