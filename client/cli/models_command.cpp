@@ -8,7 +8,6 @@
 #include "common/error.hpp"
 #include "remote_connection.hpp"
 #include "remote_models.hpp"
-#include "trial_json.hpp"
 
 namespace frogger::cli {
 namespace {
@@ -46,7 +45,7 @@ void print_list(const v1::ListModelsResponse& models, std::ostream& out) {
 }
 
 int run_models(const ModelsOptions& o) {
-  try {
+  return remote_exit_status("models", [&] {
     require(o.robot_id.empty() || o.object_id.empty(), "--robot, --object: give at most one");
     Client client(client_options(o.connection));
     nlohmann::json document;
@@ -61,18 +60,9 @@ int run_models(const ModelsOptions& o) {
       print_list(models, std::cout);
       document = message_json(models);
     }
-    if (!o.json_path.empty()) {
-      write_json_file(document, o.json_path, "--json");
-      std::cout << "wrote " << o.json_path << "\n";
-    }
+    write_json_if_asked(document, o.json_path);
     return 0;
-  } catch (const ClientError& e) {
-    std::cerr << "frogger models: server error: " << e.what() << "\n";
-    return 1;
-  } catch (const InputError& e) {
-    std::cerr << "frogger models: error: " << e.what() << "\n";
-    return 2;
-  }
+  });
 }
 
 }  // namespace

@@ -8,7 +8,6 @@
 #include "object_spec.hpp"
 #include "remote_connection.hpp"
 #include "remote_models.hpp"
-#include "trial_json.hpp"
 
 namespace frogger::cli {
 namespace {
@@ -24,7 +23,7 @@ struct RegisterOptions {
 };
 
 int run_register(const RegisterOptions& o) {
-  try {
+  return remote_exit_status("register", [&] {
     const int given = int(!o.urdf.empty()) + int(!o.object.empty()) + int(!o.cloud.path.empty());
     require(given == 1, "--urdf/--hand, --object, --cloud: give exactly one model to register");
     Client client(client_options(o.connection));
@@ -46,18 +45,9 @@ int run_register(const RegisterOptions& o) {
       for (const std::string& warning : report.warnings()) std::cout << "  warning: " << warning << "\n";
       document = {{"object_id", id}, {"object", message_json(info)}};
     }
-    if (!o.json_path.empty()) {
-      write_json_file(document, o.json_path, "--json");
-      std::cout << "wrote " << o.json_path << "\n";
-    }
+    write_json_if_asked(document, o.json_path);
     return 0;
-  } catch (const ClientError& e) {
-    std::cerr << "frogger register: server error: " << e.what() << "\n";
-    return 1;
-  } catch (const InputError& e) {
-    std::cerr << "frogger register: error: " << e.what() << "\n";
-    return 2;
-  }
+  });
 }
 
 }  // namespace

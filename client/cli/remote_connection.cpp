@@ -1,6 +1,10 @@
 #include "remote_connection.hpp"
 
 #include <cstdlib>
+#include <iostream>
+
+#include "common/error.hpp"
+#include "trial_json.hpp"
 
 namespace frogger::cli {
 
@@ -29,6 +33,24 @@ ClientOptions client_options(const RemoteConnection& connection) {
   options.connect_timeout = std::chrono::milliseconds(static_cast<long long>(connection.connect_timeout_s * 1000));
   options.call_timeout = std::chrono::milliseconds(static_cast<long long>(connection.call_timeout_s * 1000));
   return options;
+}
+
+int remote_exit_status(const std::string& command, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const ClientError& e) {
+    std::cerr << "frogger " << command << ": server error: " << e.what() << "\n";
+    return 1;
+  } catch (const InputError& e) {
+    std::cerr << "frogger " << command << ": error: " << e.what() << "\n";
+    return 2;
+  }
+}
+
+void write_json_if_asked(const nlohmann::json& document, const std::string& path) {
+  if (path.empty()) return;
+  write_json_file(document, path, "--json");
+  std::cout << "wrote " << path << "\n";
 }
 
 }  // namespace frogger::cli

@@ -1,7 +1,10 @@
 #pragma once
 // Options every remote subcommand shares: where the server is and how to authenticate.
 
+#include <functional>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include <CLI/CLI.hpp>
 
@@ -21,5 +24,12 @@ struct RemoteConnection {
 void add_remote_options(CLI::App& command, RemoteConnection& connection, bool server_optional = false);
 
 ClientOptions client_options(const RemoteConnection& connection);
+
+/// Runs a remote subcommand's `body` (returning its exit status) and reports what it throws:
+/// a server error (ClientError) on stderr with exit status 1, bad input (InputError) with 2.
+int remote_exit_status(const std::string& command, const std::function<int()>& body);
+
+/// Writes `document` to `path` when one was given (--json), saying so on stdout.
+void write_json_if_asked(const nlohmann::json& document, const std::string& path);
 
 }  // namespace frogger::cli
